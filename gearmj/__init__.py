@@ -11,7 +11,7 @@ The public API (docs/api.md)::
     result = gearmj.run(model, "lumped", gearmj.RunOptions(dof=6))
     result.plot(); result.to_dataframe(); result.save("run.nc")
 
-``load``, ``info``, ``run``, ``compare``, ``sweep``, ``stability``, ``stiffness``, ``friction`` and ``noise`` (from
+``load``, ``info``, ``run``, ``compare``, ``sweep``, ``stability``, ``stiffness``, ``friction``, ``noise``, ``campbell`` and ``run_up`` (from
 :mod:`gearmj.api`), ``study`` (design studies, :func:`gearmj.studies.study.study`), the options ``RunOptions`` and
 ``SweepOptions``, the result classes and the errors. They are imported on first
 use, so ``import gearmj`` stays light.
@@ -22,13 +22,15 @@ from gearmj.errors import AssumptionWarning, ModelError, SimulationError
 __version__ = "0.1.0"
 
 #: public name -> module defining it (imported on first access)
-_EXPORTS = {**{name: "gearmj.api" for name in ("load", "info", "run", "compare", "sweep", "stability", "noise")},
+_EXPORTS = {**{name: "gearmj.api" for name in ("load", "info", "run", "compare", "sweep", "stability", "noise",
+                                                  "campbell", "run_up")},
             "study": "gearmj.studies.study", "RunOptions": "gearmj.studies.run",
             "SweepOptions": "gearmj.studies.steady_sweep",
             "RunResult": "gearmj.analysis.result", "SweepResult": "gearmj.analysis.sweeps",
             "CompareResult": "gearmj.studies.compare", "StabilityResult": "gearmj.studies.stability",
             "StiffnessResult": "gearmj.studies.stiffness", "FrictionResult": "gearmj.studies.friction",
-            "NoiseResult": "gearmj.studies.noise", "InfoResult": "gearmj.studies.info"}
+            "NoiseResult": "gearmj.studies.noise", "InfoResult": "gearmj.studies.info",
+            "CampbellResult": "gearmj.studies.campbell", "RunUpOptions": "gearmj.studies.ramp"}
 
 __all__ = ["ModelError", "SimulationError", "AssumptionWarning", "__version__", *_EXPORTS, "stiffness", "friction"]
 

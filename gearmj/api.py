@@ -125,6 +125,42 @@ def friction(model, mesh: str | None = None, speeds: Iterable[float] | None = No
     return friction_analysis(as_pair(model, mesh), speeds, equal_sharing)
 
 
+def campbell(model, speeds: Iterable[float | str] | None = None, mesh_orders: int = 3, dof: int | None = None):
+    """Campbell diagram: natural frequencies of the time-averaged system against the drive speed (``speeds``: SI
+    numbers in rad/s or quantity strings such as ``"3000 rpm"``; default up to the first mesh order's last crossing),
+    mesh orders 1..``mesh_orders`` of every mesh and every shaft's first order, and their crossings (He 2.21, 4.18);
+    returns a :class:`~gearmj.studies.campbell.CampbellResult`."""
+    import numpy as np
+
+    from gearmj.studies.campbell import campbell_result
+    from gearmj.units import to_si
+
+    if speeds is not None:
+        speeds = np.array([to_si(v, "speed", "speeds") for v in speeds], dtype=float)
+    return campbell_result(as_model(model), speeds, mesh_orders, dof)
+
+
+def run_up(model, profile, engine: str | None = None, options=None):
+    """A run-up through ``profile`` (a :class:`~gearmj.system.drive.DriveProfile`, a CSV profile's path, or a ramp
+    ``("500 rpm", "8000 rpm", "2 s")``) on ``engine`` with :class:`~gearmj.studies.ramp.RunUpOptions`; returns a
+    :class:`~gearmj.analysis.result.RunResult` whose ``extra["run_up"]`` holds the order tracks and waterfalls."""
+    from gearmj.studies.ramp import RunUpOptions
+    from gearmj.studies.ramp import run_up as ramp
+    from gearmj.system.drive import DriveProfile, linear_ramp, read_profile
+    from gearmj.units import to_si
+
+    if isinstance(profile, (str, Path)):
+        profile = read_profile(profile)
+    elif isinstance(profile, tuple) and len(profile) == 3:
+        start, stop, duration = profile
+        profile = linear_ramp(to_si(start, "speed", "ramp start"), to_si(stop, "speed", "ramp stop"),
+                              to_si(duration, "time", "ramp duration"))
+    elif not isinstance(profile, DriveProfile):
+        raise ModelError("run_up: profile must be a DriveProfile, a CSV profile's path or (start, stop, duration) "
+                         "such as (\"500 rpm\", \"8000 rpm\", \"2 s\").")
+    return ramp(as_model(model), profile, engine, RunUpOptions() if options is None else options)
+
+
 def noise(model, harmonics: int = 3, substitute: bool = True):
     """Gear whine at the housing field point with and without friction (He Ch. 5); returns a
     :class:`~gearmj.studies.noise.NoiseResult`."""

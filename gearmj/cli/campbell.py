@@ -16,18 +16,13 @@ def register(sub) -> None:
 
 
 def campbell(args) -> int:
-    from gearmj.studies.campbell import campbell_diagram, campbell_orders
+    from gearmj.api import campbell as campbell_diagram
 
-    train = train_from_args(args)
     speeds = parse_range(args.speed, "speed", "--speed", 2) if args.speed else None
-    orders, labels = campbell_orders(train, args.dof, args.orders)
-    diagram = campbell_diagram(train, speeds, orders, args.dof)
+    result = campbell_diagram(train_from_args(args), speeds, args.orders, args.dof)
     if args.plot:
-        from gearmj.plots.orders import plot_campbell
-
-        save_figure(plot_campbell(diagram, labels), args.plot)
-    payload = diagram.to_dict() | {"order_labels": labels, "dof": train.solver.dof if args.dof is None else args.dof}
-    emit(args, payload, text_report(diagram, labels))
+        save_figure(result.plot(), args.plot)
+    emit(args, result.to_json(), text_report(result.diagram, result.labels))
     return 0
 
 

@@ -11,10 +11,12 @@ pinion turns at r times the drive speed is j z_p r; a shaft's first order is its
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from gearmj.analysis.campbell import Campbell, campbell
+from gearmj.analysis.export import Exportable, frame, variable, xarray
 from gearmj.friction import depends_on_speed
 from gearmj.lumped.assembly import as_train
 from gearmj.lumped.modal import averaged_frequencies
@@ -59,3 +61,56 @@ def campbell_diagram(model: GearPair | GearTrain, speeds: np.ndarray | None = No
     else:
         frequencies = np.tile(averaged_frequencies(build(train.drive.speed)), (speeds.size, 1))
     return campbell(speeds * RPM, frequencies, orders)
+
+
+@dataclass(frozen=True)
+class CampbellResult(Exportable):
+    """A Campbell diagram with the names of its order lines (``gearmj.campbell``; the ``gearmj campbell --json``
+    object)."""
+
+    diagram: Campbell
+    labels: tuple[str, ...]
+    dof: int
+
+    def to_json(self) -> dict:
+        return self.diagram.to_dict() | {"order_labels": list(self.labels), "dof": self.dof}
+
+    def to_dataframe(self):
+        """One row per crossing: ``order`` (drive orders), ``label``, ``mode``, ``speed_rpm``, ``frequency_hz``."""
+        names = dict(zip(self.diagram.orders.tolist(), self.labels))
+        crossings = self.diagram.crossings
+        return frame({"order": [c.order for c in crossings], "label": [names.get(c.order, "") for c in crossings],
+                      "mode": [c.mode for c in crossings], "speed_rpm": [c.speed_rpm for c in crossings],
+                      "frequency_hz": [c.frequency_hz for c in crossings]}, {"speed_rpm": "rpm", "frequency_hz": "Hz"})
+
+    def to_xarray(self):
+        """``natural_frequency`` over (``speed``, ``mode``), the order lines over ``order`` and the crossings over
+        ``crossing``."""
+        table = self.to_dataframe()
+        diagram = self.diagram
+        data = {"natural_frequency": variable(("speed", "mode"), diagram.natural_frequencies_hz, "natural_frequency",
+                                              "Hz", "natural frequency of the time-averaged system"),
+                "order_label": variable("order", list(self.labels), "order_label", "", "order line"),
+                **{f"crossing_{key}": variable("crossing", table[key].to_numpy(), f"crossing_{key}", unit,
+                                               f"crossing: {key}")
+                   for key, unit in (("order", ""), ("mode", ""), ("speed_rpm", "rpm"), ("frequency_hz", "Hz"))}}
+        coords = {"speed": variable("speed", diagram.speeds_rpm, "speed", "rpm", "drive speed"),
+                  "mode": ("mode", np.arange(diagram.natural_frequencies_hz.shape[1])),
+                  "order": variable("order", diagram.orders, "order", "", "drive order")}
+        return xarray().Dataset(data, coords=coords, attrs={"dof": self.dof})
+
+    def plot(self):
+        """The diagram with its order lines and crossings (a matplotlib Figure)."""
+        from gearmj.plots.orders import plot_campbell
+
+        return plot_campbell(self.diagram, list(self.labels))
+
+
+def campbell_result(model: GearPair | GearTrain, speeds: np.ndarray | None = None, mesh_orders: int = 3,
+                    dof: int | None = None) -> CampbellResult:
+    """The Campbell diagram of ``model`` at drive ``speeds`` (rad/s; default :func:`default_speeds`) with mesh orders
+    1..``mesh_orders`` of every mesh and every shaft's first order."""
+    train = as_train(model)
+    orders, labels = campbell_orders(train, dof, mesh_orders)
+    return CampbellResult(campbell_diagram(train, speeds, orders, dof), tuple(labels),
+                          train.solver.dof if dof is None else dof)
