@@ -94,3 +94,15 @@ def test_a_repeated_library_warning_is_printed_once(capsys):
     assert main(["noise", HELICAL, "--no-substitute", "--orders", "1", "--json"]) == 0
     err = capsys.readouterr().err
     assert err.count("transverse section") == 1 and err.startswith("gearmj: warning: ")
+
+
+def test_cycles_given_to_a_shooting_run_is_reported_unused(capsys):
+    """Shooting finds the orbit itself: ``--cycles`` changes nothing and the run says so."""
+    base = ["run", SPUR, "--set", 'stiffness.method="rectangular"', "--dof", "1", "--method", "shooting", "--json"]
+    assert main(base) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main(base + ["--cycles", "7"]) == 0
+    captured = capsys.readouterr()
+    given = json.loads(captured.out)
+    assert given["harmonics"] == plain["harmonics"]
+    assert "cycles = 7 is not used" in captured.err

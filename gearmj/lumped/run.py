@@ -94,6 +94,9 @@ def run_lumped(model: GearPair | GearTrain, dof: int | None = None, method: str 
         method = "time"
     per_period = steps * common.cycles[0]
     if method == "shooting":
+        if cycles is not None:
+            warnings.append(f"cycles = {cycles} is not used: shooting finds the periodic orbit itself (cycles are "
+                            "for --method time and MuJoCo).")
         steady = steady_state(system, per_period, integrator, periodic)
         multiplier, trajectory, periods = steady.max_multiplier, _trim(steady.trajectory, per_period), 1
     else:
