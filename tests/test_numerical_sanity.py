@@ -163,3 +163,13 @@ def test_sweep_costs_count_the_meshes_of_planetary_sets(capsys):
     assert sweep_value_cost(train, True, False).seconds > sweep_value_cost(train, False, False).seconds > 0
     line = error_line(capsys, ["sweep", str(model_path("planetary_set")), "--speed", "1:2:1000000000"])
     assert "of memory (estimate)" in line
+
+
+@pytest.mark.parametrize("engine", ["lumped", "mujoco"])
+def test_the_library_refuses_a_huge_run_before_allocating(engine):
+    """The estimate is the library's (``gearmj.run``), not only the CLI's."""
+    import gearmj
+
+    with pytest.raises(gearmj.ModelError, match="of memory"):
+        gearmj.run("nasa_art_spur", engine, gearmj.RunOptions(steps_per_cycle=10**9, method="time" if engine ==
+                                                              "lumped" else None))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from gearmj import budget
 from gearmj.cli import common
 
 #: mesh orders compared
@@ -24,9 +23,6 @@ def run(args) -> int:
     options = RunOptions(steps_per_cycle=args.steps_per_cycle, compiled=not args.python_callback,
                          progress=common.show_progress(args))
     train = common.train_from_args(args)
-    if args.steps_per_cycle is not None:
-        budget.require(f"--steps-per-cycle {args.steps_per_cycle}", budget.mujoco_cost(
-            common.train_coordinates(train), args.steps_per_cycle, train.solver.cycles), "use fewer steps per cycle")
     result = compare(train, options, ORDERS)
     for message in result.mujoco.warnings:
         common.warn(args, message)

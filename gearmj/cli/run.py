@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from gearmj import budget
 from gearmj.analysis.result import RunResult
 from gearmj.cli import common
 from gearmj.cli.common import (add_command, add_outputs, at_least, emit, show_progress, train_from_args, warn,
@@ -45,17 +44,6 @@ def register(sub) -> None:
     add_outputs(parser, plot=False)
 
 
-def require_run_cost(args, train, engine: str) -> None:
-    """Refuse --steps-per-cycle and --cycles beyond what the machine can do (:func:`gearmj.budget.require`)."""
-    if args.steps_per_cycle is not None or args.cycles is not None:
-        steps = args.steps_per_cycle or train.solver.steps_per_cycle
-        method = args.method or train.solver.method
-        stored = (args.cycles or train.solver.cycles) if engine == "mujoco" or method == "time" else 1
-        cost = budget.lumped_cost if engine == "lumped" else budget.mujoco_cost
-        budget.require(f"{steps} steps per mesh cycle over {stored} cycles",
-                       cost(common.train_coordinates(train), steps, stored), "use fewer --steps-per-cycle or --cycles")
-
-
 def run(args) -> int:
     from gearmj.api import run as run_model
     from gearmj.studies.run import RunOptions
@@ -71,7 +59,6 @@ def run(args) -> int:
                          integrator=args.integrator, phase=args.phase, progress=show_progress(args), view=args.view,
                          drive=args.drive)
     train = train_from_args(args)
-    require_run_cost(args, train, args.engine or train.solver.engine)
     result = run_model(train, args.engine, options)
     for message in result.warnings:
         warn(args, message)

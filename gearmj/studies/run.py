@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from gearmj import budget
 from gearmj.analysis.result import RunResult
 from gearmj.errors import ModelError
 from gearmj.lumped.assembly import as_train
@@ -104,9 +105,25 @@ def run(model: GearPair | GearTrain, engine: str | None = None, options: RunOpti
     if engine == "lumped":
         from gearmj.lumped.run import run_lumped
 
+        require_run_cost(train, engine, options)
         return run_lumped(train, options.dof, options.method, options.cycles, options.steps_per_cycle,
                           options.harmonics, train.solver.integrator, progress=options.progress)
     return run_on_mujoco(train, options)
+
+
+def require_run_cost(train: GearTrain, engine: str, options: RunOptions) -> None:
+    """Refuse ``steps_per_cycle`` and ``cycles`` beyond what the machine can do (:func:`gearmj.budget.require`):
+    the steps of the cycles kept (the time method and MuJoCo keep every cycle, shooting one)."""
+    if options.steps_per_cycle is None and options.cycles is None:
+        return
+    from gearmj.model.cost import train_coordinates
+
+    steps = options.steps_per_cycle or train.solver.steps_per_cycle
+    method = options.method or train.solver.method
+    stored = (options.cycles or train.solver.cycles) if engine == "mujoco" or method == "time" else 1
+    cost = budget.lumped_cost if engine == "lumped" else budget.mujoco_cost
+    budget.require(f"{steps} steps per mesh cycle over {stored} cycles", cost(train_coordinates(train), steps, stored),
+                   "use fewer steps_per_cycle (--steps-per-cycle) or cycles (--cycles)")
 
 
 def closed_form(model: GearPair | GearTrain, engine: str | None, options: RunOptions) -> RunResult:
@@ -134,6 +151,7 @@ def run_on_mujoco(train: GearTrain, options: RunOptions, steps: int | None = Non
     if (options.dof or train.solver.dof) == 1:
         raise ModelError("--dof 1: the MuJoCo engine models the shafts on their bearings (dof 6 or 12; use --engine "
                          "lumped for the torsional model).")
+    require_run_cost(train, "mujoco", options)
     system = compile_system(train, options.dof) if system is None else system
     check_actual_phase(system, options.phase)
     f_max = highest_natural_frequency(system)
