@@ -195,9 +195,9 @@ def test_hunting_period_shooting_equals_the_plain_monodromy():
 
 
 @pytest.mark.parametrize("override, match", [
-    ('pinion.errors.runout="-3 um"', "pinion.errors.runout = -3e-06 m must be >= 0"),
+    ('pinion.errors.runout="-3 um"', r"pinion.errors.runout = -3 um is outside the plausible range \[0, 1000\] um"),
     ('pinion.errors.pitch=["1 um", "-1 um"]', "pinion.errors.pitch has 2 values; pinion has 25 teeth"),
-    ("gear.errors.grade=12", "gear.errors.grade = 12 is not an ISO 1328-1:2013 flank tolerance class"),
+    ("gear.errors.grade=12", r"gear.errors.grade = 12 is outside the plausible range \[1, 11\]"),
     ('gear.errors.runot="1 um"', "did you mean 'gear.errors.runout'"),
 ])
 def test_bad_error_tables_of_a_pair_file_name_the_field(override, match):

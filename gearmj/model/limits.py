@@ -101,6 +101,25 @@ SUPPORT = {
 TIP_RELIEF = {"depth": Limit(0.01 * UM, 10 * MM, "um", UM, "a profile modification of microns",
                              (("um", UM), ("mm", MM))),
               "start_roll_angle": Limit(0.1 * DEG, 90 * DEG, "deg", DEG, "", ANGLE_HINTS)}
+#: ``[<gear>.errors]`` (:mod:`gearmj.deviations`): bounds from ISO 1328-1:2013 formulae (5)-(12) at its coarsest class
+#: 11 for a 10 m, module 50 mm, 3 m wide gear (f_pT 0.28 mm, F_pT 0.98 mm so runout e = F_r / 2 = 0.44 mm, f_Ha 0.27 mm,
+#: f_fa 0.26 mm, f_Hb 0.23 mm), rounded up; a shaft misalignment of 10 mrad is 1 mm across a 100 mm face
+ERROR_LENGTH_HINTS = (("mm", MM), ("um", UM))
+ISO_DEVIATION = "the ISO 1328-1 class 11 tolerance of a 10 m gear is about 0.3 mm"
+ERRORS = {
+    "pitch": Limit(-0.5 * MM, 0.5 * MM, "um", UM, f"single pitch deviations of microns; {ISO_DEVIATION}",
+                   ERROR_LENGTH_HINTS),
+    "grade": Limit(1, 11, "", 1.0, "the ISO 1328-1:2013 flank tolerance classes"),
+    "runout": Limit(0.0, 1 * MM, "um", UM, "eccentricity e >= 0 (its direction is runout_phase); ISO 1328-1 class 11 "
+                    "F_r = 2 e of a 10 m gear is about 0.9 mm", ERROR_LENGTH_HINTS),
+    "runout_phase": Limit(-2 * math.pi, 2 * math.pi, "deg", DEG, "one turn either way", ANGLE_HINTS),
+    "profile_slope": Limit(-0.5 * MM, 0.5 * MM, "um", UM, ISO_DEVIATION, ERROR_LENGTH_HINTS),
+    "profile_form": Limit(-0.5 * MM, 0.5 * MM, "um", UM, ISO_DEVIATION, ERROR_LENGTH_HINTS),
+    "profile_form_waves": Limit(1, 100, "", 1.0, "whole waves over the active profile"),
+    "lead_slope": Limit(-0.5 * MM, 0.5 * MM, "um", UM, ISO_DEVIATION, ERROR_LENGTH_HINTS),
+    "misalignment": Limit(-10e-3, 10e-3, "mrad", 1e-3, "shaft misalignments in the plane of action are fractions of "
+                          "a mrad; 10 mrad is 1 mm across a 100 mm face", (("deg", DEG), ("mrad", 1e-3))),
+}
 PAIR = {
     "module": length(0.05, 100, "watch gears (0.05 mm) to mill drives (100 mm)"),
     "diametral_pitch": Limit(1 / (100 * MM), 1 / (0.05 * MM), "1/in", 1 / INCH, "module 0.05-100 mm",
@@ -174,7 +193,8 @@ PLANETARY = {
 #: model table -> limits of its keys (a gear's material, web, support and tip relief are checked with it)
 TABLES = {"pair": PAIR, "mesh": MESH, "operating": OPERATING, "friction": FRICTION, "damping": DAMPING, "lubricant": LUBRICANT,
           "stiffness": STIFFNESS, "solver": SOLVER, "housing": HOUSING}
-GEAR_TABLES = {"": GEAR, "material": MATERIAL, "web": WEB, "support": SUPPORT, "tip_relief": TIP_RELIEF}
+GEAR_TABLES = {"": GEAR, "material": MATERIAL, "web": WEB, "support": SUPPORT, "tip_relief": TIP_RELIEF,
+               "errors": ERRORS}
 
 #: a given mass or polar inertia may differ from the blank's by this factor (webs, hubs, shafts carried along)
 BLANK_FACTOR = 10.0
