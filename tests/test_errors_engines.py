@@ -219,13 +219,12 @@ def test_train_gear_errors_are_named_by_their_gear():
 
 @pytest.mark.slow
 def test_errors_beyond_the_models_reach_are_refused_or_fall_back(monkeypatch):
-    """The 12-DOF law has no errors (refused); a harmonic balance over a hunting period is refused; a period longer
-    than MAX_ERROR_CYCLES (here lowered to 500 for the 775 cycles of the two-stage train with runout on every gear)
-    gives no period: the run says so and integrates in time."""
+    """A harmonic balance over a hunting period is refused; a period longer than MAX_ERROR_CYCLES (here lowered to
+    500 for the 775 cycles of the two-stage train with runout on every gear) gives no period: the run says so and
+    integrates in time. (The 12-DOF helical law takes the errors: tests/test_errors_helical.py.)"""
     helical = MODELS / "nasa_art_helical.toml"
-    with pytest.raises(ModelError, match="not modelled in the 12-DOF helical law; use dof 6"):
-        compile_system(load_train(helical, ['pinion.errors.runout="2 um"']), 12)
-    assert compile_system(load_train(helical, ['pinion.errors.runout="2 um"']), 6).meshes[0].error_cycles == 25
+    for dof in (6, 12):
+        assert compile_system(load_train(helical, ['pinion.errors.runout="2 um"']), dof).meshes[0].error_cycles == 25
     from gearmj.lumped.sweep import sweep
 
     with pytest.raises(ModelError, match="repeat only after 775 mesh cycles .* use --method shooting"):

@@ -239,10 +239,74 @@ def line_damping_matrices(model: GearPair, helical: HelicalGeometry, roll: np.nd
     quad = line_quadrature(helical, roll)
     h, w = mesh_rows(helical, quad, model.friction.mu)
     per_line = -density * np.einsum("ijq,ijqa,ijqb->ijab", quad.weight, w, h)
+    return np.einsum("ij,ijab->jab", line_damping_scale(model, helical, quad, density, k_mean, m_e), per_line)
+
+
+def line_damping_scale(model: GearPair, helical: HelicalGeometry, quad: LineQuadrature, density: float,
+                       k_mean: float, m_e: float) -> np.ndarray:
+    """c_i / k_i (s) of every contact line at the quadrature's rolls, (pairs, P): the line damping of
+    :func:`line_damping_matrices` over its stiffness k_i = density L_i cos^2(beta_b); for the proportional law the
+    constant 2 zeta_m / omega_m of :func:`helical_mesh_tables`."""
+    if model.damping.mesh_law == "proportional":
+        beta = proportional_damping_factor(k_mean, model.damping.mesh_ratio, m_e)
+        return np.full(quad.weight.shape[:2], beta)
     line_k = density * math.cos(helical.base_helix_angle) ** 2 * quad.weight.sum(axis=-1)
     line_c = mesh_damping(line_k, model.damping.mesh_ratio, m_e, model.damping.mesh_law, k_mean)
-    scale = np.divide(line_c, line_k, out=np.zeros_like(line_k), where=line_k > 0)
-    return np.einsum("ij,ijab->jab", scale, per_line)
+    return np.divide(line_c, line_k, out=np.zeros_like(line_k), where=line_k > 0)
+
+
+def error_loads(model: GearPair, tables: HelicalMeshTables, roll: np.ndarray, error: np.ndarray,
+                error_slope: np.ndarray) -> np.ndarray:
+    """The loads of the unloaded error on the 12 coordinates at the rolls ``roll`` (N,) (m since the start of the
+    error period), (N, 2, 12): [j, 0] the stiffness part, [j, 1] the damping part per unit roll rate ds/dt.
+
+    ``error`` and ``error_slope`` are the transverse unloaded error eps (m) and d eps / ds (-) of He 2.9 at the
+    quadrature points of :func:`line_quadrature` at ``roll`` (pairs, N, 4): pitch, runout and profile deviations
+    as in the spur law, and the lead slope and misalignment linear in z (:func:`gearmj.deviations.pair_error`).
+    A slice of line length dl is compressed by Delta = h.q - eps_n, eps_n = eps cos(beta_b) (the transverse flank
+    offset eps seen along the normal n), so its normal load is k (Delta) dl + c (Delta' ...) and the mesh adds to the
+    loads of :class:`HelicalMeshTables` (Q = -K q - C q')
+
+        Q_eps = -k sum_lines int w eps_n dl - ds/dt k sum_lines (c_i / k_i) int w (d eps_n / ds) dl
+
+    with w of :func:`mesh_rows` and c_i / k_i of :func:`line_damping_scale`; d eps / ds is taken in the transverse
+    section of the slice (the contact point moving with dx/ds = 1 at fixed z, as the spur law's eps_i'). The
+    integrand is quadratic along a line for deviations linear in x and z, which the two Gauss points per part
+    integrate exactly (the profile form's cosine to the quadrature's accuracy). A lead slope or misalignment thus
+    loads one face end more than the other: the tilting moment of ISO 6336-1's K_Hbeta (docs/orders.md)."""
+    helical = helical_geometry(model)
+    quad = line_quadrature(helical, roll)
+    _, w = mesh_rows(helical, quad, model.friction.mu)
+    density = stiffness_density(helical, tables.mean_stiffness)
+    cos_b = math.cos(helical.base_helix_angle)
+    scale = line_damping_scale(model, helical, quad, density, tables.mean_stiffness, tables.effective_mass)
+    stiffness = -density * cos_b * np.einsum("ijq,ijq,ijqa->ja", quad.weight, error, w)
+    damping = -density * cos_b * np.einsum("ij,ijq,ijq,ijqa->ja", scale, quad.weight, error_slope, w)
+    return np.ascontiguousarray(np.stack([stiffness, damping], axis=1))
+
+
+def line_loads(model: GearPair, tables: HelicalMeshTables, roll: np.ndarray, q: np.ndarray,
+               error: np.ndarray | float = 0.0) -> tuple[LineQuadrature, np.ndarray]:
+    """The static normal load per unit contact-line length k (h.q - eps cos beta_b) (N/m) at the quadrature points
+    (pairs, N, 4) of the rolls ``roll`` (N,) for the 12 mesh coordinates ``q`` (N, 12) and the transverse unloaded
+    error ``error`` (m, broadcast to the points): the face load distribution of the law (:func:`error_loads`)."""
+    helical = helical_geometry(model)
+    quad = line_quadrature(helical, roll)
+    h, _ = mesh_rows(helical, quad, model.friction.mu)
+    density = stiffness_density(helical, tables.mean_stiffness)
+    load = density * (np.einsum("ijqa,ja->ijq", h, q) - math.cos(helical.base_helix_angle) * np.asarray(error))
+    return quad, np.where(quad.weight > 0, load, 0.0)
+
+
+@njit(cache=True, inline="always")
+def add_blended_error_loads(table: np.ndarray, phase: float, roll_rate: float, forced: float, out: np.ndarray) -> None:
+    """Add forced (E_k(s) + ds/dt E_c(s)) of the (N, 2, 12) error loads of :func:`error_loads`, blended linearly at
+    ``phase`` (error periods; periodic), to the 12 mesh loads ``out``."""
+    j0, j1, w = periodic_cell(phase, table.shape[0])
+    for a in range(12):
+        below = table[j0, 0, a] + roll_rate * table[j0, 1, a]
+        above = table[j1, 0, a] + roll_rate * table[j1, 1, a]
+        out[a] += forced * ((1.0 - w) * below + w * above)
 
 
 

@@ -22,8 +22,8 @@ from numba import carray, types
 from numba.core.extending import intrinsic
 
 from gearmj.mesh.contact import LINEAR, blended_contact_loads
-from gearmj.mesh.helical import (blended_helical_factor_loads, blended_helical_loads, blended_helical_stiffness_loads,
-                                 stiffness_factors)
+from gearmj.mesh.helical import (add_blended_error_loads, blended_helical_factor_loads, blended_helical_loads,
+                                 blended_helical_stiffness_loads, stiffness_factors)
 from gearmj.mesh.spur import CONDENSED, blended_condensed, condensed_tables, mesh_loads, periodic_cell
 
 SPUR, HELICAL = 0, 1
@@ -34,13 +34,16 @@ MAX_ENTRIES = 32
 #: integer block: kind, entries E, state addresses[MAX_ENTRIES], mesh rows[MAX_ENTRIES], pairs, positions, table
 #: address, damping-table address, phase mode, pinion-hinge address, and for a spur mesh its contact law
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address and per-pair table address; for a helical mesh
-#: with stiffness-proportional damping the rank r of its stiffness factors (0: none) and their address
+#: with stiffness-proportional damping the rank r of its stiffness factors (0: none) and their address, and for a
+#: helical mesh with manufacturing errors the nodes of its error loads (0: none) and their address
 INT_BLOCK = 2 + 2 * MAX_ENTRIES + 10
 TAIL = 2 + 2 * MAX_ENTRIES
-#: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, base pitch, roll speed, roll offset, and for a helical mesh
+#: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
+#: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
 #: then for a spur mesh per entry its load per unit normal load, friction force and the two friction moments
-#: and for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad)
+#: and for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad); for a helical mesh
+#: with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
 CONTACT = LOADS + 4 * MAX_ENTRIES
 FLOAT_BLOCK = CONTACT + 2
@@ -120,9 +123,15 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             if factors is not None:  # K_j = L_j R_j^T of low rank: the law reads the factors
                 ints[m, TAIL + 6:TAIL + 8] = factors.shape[3], factors.ctypes.data
                 tables.append(factors)
+            if mesh.error_loads is not None:  # the unloaded error's loads over the error period
+                errors = np.ascontiguousarray(mesh.error_loads, dtype=np.float64)
+                ints[m, TAIL + 8:TAIL + 10] = errors.shape[0], errors.ctypes.data
+                floats[m, CONTACT] = mesh.table_pitch
+                tables.append(errors)
         ints[m, TAIL + 4] = PHASES[phase]
         ints[m, TAIL + 5] = addresses[mesh.pinion_hinge]
-        floats[m, MAX_ENTRIES:MAX_ENTRIES + 5] = (mesh.pinion_radius, mesh.gear_radius, mesh.table_pitch,
+        floats[m, MAX_ENTRIES:MAX_ENTRIES + 5] = (mesh.pinion_radius, mesh.gear_radius,
+                                                  mesh.table_pitch if mesh.kind == "spur" else mesh.base_pitch,
                                                   mesh.roll_speed, mesh.roll_offset)
     return PackedMeshes(ints[:len(system.meshes)], floats[:len(system.meshes)], tuple(tables), np.zeros((4, 12)))
 
@@ -194,6 +203,9 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
         else:
             damping = carray(f64_at(ints[m, tail + 3]), (samples, 12, 12))
             blended_helical_loads(stiffness, damping, roll / pitch, local, local_rate, loads)
+        if ints[m, tail + 8] > 0:  # the loads of the unloaded error over its period
+            errors = carray(f64_at(ints[m, tail + 9]), (ints[m, tail + 8], 2, 12))
+            add_blended_error_loads(errors, roll / floats[m, CONTACT], roll_rate, forced, loads)
         for k in range(count):  # and scatter the loads back through the transposed selection
             out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
 
@@ -201,7 +213,8 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
 def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, roll: dict | None = None) -> np.ndarray:
     """The mesh loads on the coordinates (n,) in plain Python/numpy: the reference :func:`apply_meshes` is tested
     against (spur: :func:`gearmj.mesh.spur.mesh_loads` at the two table positions, blended; a spur mesh with a
-    contact law: :func:`gearmj.mesh.contact.blended_contact_loads`; helical: the tables blended). ``roll`` maps mesh
+    contact law: :func:`gearmj.mesh.contact.blended_contact_loads`; helical: the tables blended, plus the error
+    loads over their period). ``roll`` maps mesh
     names to (s, ds/dt) (default: the nominal phase at ``clock``)."""
     out = np.zeros(system.size)
     for mesh in system.meshes:
@@ -225,5 +238,9 @@ def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, rol
             j0, j1, w = periodic_cell(s / mesh.base_pitch, mesh.helical.stiffness.shape[0])
             below, above = (-(mesh.helical.stiffness[j] @ local + mesh.helical.damping[j] @ local_rate)
                             for j in (j0, j1))
-        np.add.at(out, list(mesh.indices), mesh.selection.T @ ((1.0 - w) * below + w * above))
+        loads = (1.0 - w) * below + w * above
+        if mesh.kind == "helical" and mesh.error_loads is not None:
+            e0, e1, v = periodic_cell(s / mesh.table_pitch, mesh.error_loads.shape[0])
+            loads = loads + np.array([1.0, rate]) @ ((1.0 - v) * mesh.error_loads[e0] + v * mesh.error_loads[e1])
+        np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
     return out

@@ -12,6 +12,11 @@ it with another tooth: the tooth k touching there at t = 0 follows from the toot
 (:mod:`gearmj.model.layout`), tooth j standing j pitches behind tooth 0 against the rotation. Its runout phase is
 the rotation at which the eccentricity most closes the first mesh; the second mesh closes along another direction
 (+LOA for a pinion, -LOA for a gear), reached after a rotation by the angle between the two directions.
+
+The 12-DOF helical law (:func:`helical_law_errors`) takes eps at every quadrature point of its contact lines: line i of
+cycle c belongs to the same tooth pair as spur row i (line n enters at the corner (L_XA, +W/2) at s = 0, as spur row n
+enters at A), and the lead slope and misalignment, linear in z, load the face ends unequally
+(:func:`gearmj.mesh.helical.error_loads`).
 """
 
 from __future__ import annotations
@@ -21,8 +26,11 @@ import math
 
 import numpy as np
 
-from gearmj.deviations import GearDeviations, error_period, extend_tables, gear_deviations, mesh_errors
+from gearmj.deviations import (GearDeviations, error_period, extend_tables, gear_deviations, mesh_errors, pair_error,
+                               tooth_pairs)
+from gearmj.geometry.helical import helical_geometry
 from gearmj.geometry.spur import SpurGeometry
+from gearmj.mesh.helical import HelicalMeshTables, error_loads, line_quadrature
 from gearmj.mesh.spur import MeshCycle
 from gearmj.model.layout import first_tooth_angles, to_world_angle
 from gearmj.model.train import GearTrain, MeshPart
@@ -89,3 +97,25 @@ def mesh_law_tables(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, cycle:
     if not np.any(errors.error) and not np.any(errors.error_slope):
         return None
     return extend_tables(cycle.tables, errors), errors.cycles
+
+
+def helical_law_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, tables: HelicalMeshTables
+                       ) -> tuple[np.ndarray, int] | None:
+    """The error loads (cycles P, 2, 12) of the 12-DOF helical law (:func:`gearmj.mesh.helical.error_loads`) on the
+    P table nodes per cycle of ``tables`` over the error period, and that period in mesh cycles; None without
+    deviations (module docstring)."""
+    if not has_errors(mesh):
+        return None
+    pinion, gear = mesh_deviations(train, mesh, geom)
+    cycles, positions = error_period(pinion, gear), tables.stiffness.shape[0]
+    helical = helical_geometry(mesh.pair)
+    roll = np.arange(cycles * positions) * (geom.base_pitch / positions)
+    quad = line_quadrature(helical, roll)
+    teeth = [np.repeat(t, positions, axis=1)[..., None] for t in tooth_pairs(pinion.teeth, gear.teeth, helical.pairs,
+                                                                               cycles)]
+    error, slope = pair_error(geom, pinion, gear, teeth[0], teeth[1], roll[None, :, None], quad.x, quad.z,
+                              helical.face_width)
+    error, slope = np.broadcast_to(error, quad.x.shape), np.broadcast_to(slope, quad.x.shape)
+    if not np.any(error) and not np.any(slope):
+        return None
+    return error_loads(mesh.pair, tables, roll, error, slope), cycles

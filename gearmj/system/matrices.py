@@ -44,6 +44,10 @@ def node_matrices(mesh: SystemMesh, size: int) -> tuple[np.ndarray, np.ndarray, 
     else:
         samples = mesh.helical.stiffness.shape[0]
         local = (mesh.helical.stiffness, mesh.helical.damping, np.zeros((samples, 12)))  # loads -(K q + C q')
+        if mesh.error_loads is not None:  # over the error period: the one-cycle matrices repeated
+            cycles = mesh.error_cycles
+            local = (np.tile(local[0], (cycles, 1, 1)), np.tile(local[1], (cycles, 1, 1)),
+                     mesh.error_loads[:, 0] + mesh.roll_speed * mesh.error_loads[:, 1])
     select = np.zeros((mesh.rows, size))
     select[:, list(mesh.indices)] = mesh.selection
     return select.T @ local[0] @ select, select.T @ local[1] @ select, local[2] @ select

@@ -20,7 +20,7 @@ from gearmj.mesh.contact import mesh_contact
 from gearmj.mesh.helical import helical_mesh_tables, static_stiffness
 from gearmj.mesh.spur import mesh_cycle
 from gearmj.model.train import GearTrain, MeshPart
-from gearmj.system.errors import has_errors, mesh_law_tables
+from gearmj.system.errors import helical_law_errors, mesh_law_tables
 from gearmj.system.model import SystemMesh
 
 #: world rows of a gear's kinematics: translations, rocking, spin
@@ -72,9 +72,6 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
     full = mesh_selection(mesh, gear_jacobian(train, mesh.pinion, index, size),
                           gear_jacobian(train, mesh.gear, index, size), helical)
     indices = tuple(int(j) for j in np.flatnonzero(np.abs(full).sum(axis=0)))
-    if laws and helical and has_errors(mesh):
-        raise ModelError(f"mesh {mesh.name}: manufacturing errors ([<gear>.errors]) are not modelled in the 12-DOF "
-                         "helical law; use dof 6 (the transverse section with the errors) or remove them.")
     if not laws:
         law = {"cycle": None, "helical": None}
     elif helical:
@@ -83,6 +80,9 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
                              "law's tooth pairs (solver.dof 1 or 6); the 12-DOF helical law is linear.")
         tables = helical_mesh_tables(pair, stiffness=static_stiffness(pair) if stiffness is None else stiffness)
         law = {"cycle": None, "helical": tables}
+        errors = helical_law_errors(train, mesh, geom, tables)
+        if errors is not None:
+            law |= {"error_loads": errors[0], "error_cycles": errors[1]}
     else:
         cycle = mesh_cycle(pair, geom, stiffness) if cycle is None else cycle
         law = {"cycle": cycle, "helical": None,

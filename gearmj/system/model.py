@@ -88,6 +88,7 @@ class SystemMesh:
     error_tables: np.ndarray | None = None   # (7, pairs, error_cycles P) spur law with eps_i over the error period
     error_cycles: int = 1           # mesh cycles after which the law repeats (the errors' period, gearmj.system.errors)
     contact: MeshContact | None = None  # spur law: the contact law (mesh.contact); None for the helical law
+    error_loads: np.ndarray | None = None    # helical law: (error_cycles P, 2, 12) loads of eps (mesh.helical.error_loads)
 
     @property
     def nonlinear(self) -> bool:
@@ -111,7 +112,7 @@ class SystemMesh:
     @property
     def nodes(self) -> int:
         """Table positions over :attr:`table_pitch` (spur tables or helical samples)."""
-        return self.tables.shape[2] if self.kind == "spur" else self.helical.stiffness.shape[0]
+        return self.tables.shape[2] if self.kind == "spur" else self.helical.stiffness.shape[0] * self.error_cycles
 
     def dte_row(self, size: int) -> np.ndarray:
         """(n,) delta = r_bp theta_p - r_bg theta_g + x_p - x_g along the LOA (He 2.17) as a row of the coordinates."""
