@@ -205,11 +205,10 @@ def test_bad_error_tables_of_a_pair_file_name_the_field(override, match):
         compile_system(load_train(SPUR, [override]))
 
 
-def test_planetary_gears_and_contact_laws_refuse_errors():
+def test_planetary_gears_refuse_errors():
+    """(Errors with a contact law: tests/test_errors_contact.py.)"""
     with pytest.raises(ModelError, match="planetary.stage.sun.errors: manufacturing errors of planetary gears are not"):
         load_train(MODELS / "planetary_set.toml", ['planetary.stage.sun.errors.runout="2 um"'])
-    with pytest.raises(ModelError, match="with mesh.contact = 'unilateral' are not modelled together"):
-        compile_system(load_train(SPUR, ['pinion.errors.runout="2 um"', 'mesh.contact="unilateral"']))
 
 
 def test_train_gear_errors_are_named_by_their_gear():

@@ -145,11 +145,11 @@ def test_a_uniform_error_moves_the_dte_by_itself_as_in_the_6_dof_model():
 
 @pytest.mark.slow
 def test_quasi_static_engine_run_carries_the_runout_at_the_gear_order():
-    """Lumped engine (the compiled law of both engines), 12-DOF, 60 rpm, gear runout 8 um: the gear-order line of the
+    """Lumped engine (the compiled law of both engines), 12-DOF, 600 rpm, gear runout 8 um: the gear-order line of the
     DTE is E to the inertial term (measured 1e-5; tolerance 1e-3), its phase that of -E cos(theta_g - phi)."""
     runout = 8 * UM
     train = load_train(HELICAL, [f'gear.errors.runout="{runout / UM} um"', 'gear.errors.runout_phase="40 deg"',
-                                 'operating.speed="60 rpm"'])
+                                 'operating.speed="600 rpm"'])
     result = run_lumped(train, 12)
     spectrum = result.extra["spectrum"]
     orders, amplitude = np.array(spectrum["orders"]), np.array(spectrum["amplitude"]["dte_m"])

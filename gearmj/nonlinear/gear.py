@@ -126,7 +126,7 @@ def mesh_flanks(mesh, cycles: int, samples: int, local: np.ndarray, prefix: str 
     period on a grid of ``samples``; ``local`` (6, n) gives the mesh coordinates from the system's coordinates."""
     r_bp, r_bg = mesh.pinion_radius, mesh.gear_radius
     roll = mesh.roll_offset + np.arange(samples) * (cycles * mesh.base_pitch / samples)
-    tables = on_phase_grid(mesh.cycle.tables, roll, mesh.base_pitch)
+    tables = on_phase_grid(mesh.tables, roll, mesh.table_pitch)  # eps_i of the errors over their period
     contact = mesh.contact
     code = LINEAR if contact is None else contact.law
     dte = np.array([r_bp, -r_bg, 1.0, -1.0, 0.0, 0.0])

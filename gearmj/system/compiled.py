@@ -105,9 +105,9 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             tables.append(table)
             load_rows = spur_load_rows(mesh.pinion_radius, mesh.gear_radius)
             floats[m, LOADS:LOADS + 4 * count] = (mesh.selection[rows, slots][:, None] * load_rows[rows]).ravel()
-            if mesh.nonlinear:  # the contact law needs the per-pair tables and the coast flanks
-                full = np.ascontiguousarray(mesh.cycle.tables, dtype=np.float64)
-                coast = np.ascontiguousarray(mesh.contact.coast, dtype=np.float64)
+            if mesh.nonlinear:  # the contact law needs the per-pair tables (over the error period) and the coast flanks
+                full = np.ascontiguousarray(mesh.tables, dtype=np.float64)
+                coast = np.ascontiguousarray(coast_over_period(mesh), dtype=np.float64)
                 ints[m, TAIL + 6:TAIL + 10] = (mesh.contact.law, coast.shape[1],
                                                coast.ctypes.data if coast.shape[1] else full.ctypes.data,
                                                full.ctypes.data)
@@ -134,6 +134,11 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
                                                   mesh.table_pitch if mesh.kind == "spur" else mesh.base_pitch,
                                                   mesh.roll_speed, mesh.roll_offset)
     return PackedMeshes(ints[:len(system.meshes)], floats[:len(system.meshes)], tuple(tables), np.zeros((4, 12)))
+
+
+def coast_over_period(mesh) -> np.ndarray:
+    """The coast-flank tables of a spur mesh with a contact law repeated over its error period (no coast errors)."""
+    return np.tile(mesh.contact.coast, (1, 1, mesh.error_cycles))
 
 
 def proportional_damping(stiffness: np.ndarray, damping: np.ndarray) -> float:
@@ -223,7 +228,7 @@ def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, rol
         s, rate = (roll or {}).get(mesh.name, (mesh.roll_speed * clock + mesh.roll_offset, mesh.roll_speed))
         if mesh.nonlinear:
             loads, sums = np.zeros(6), np.zeros(4)
-            blended_contact_loads(mesh.cycle.tables, mesh.contact.coast, mesh.base_pitch, mesh.pinion_radius,
+            blended_contact_loads(mesh.tables, coast_over_period(mesh), mesh.table_pitch, mesh.pinion_radius,
                                   mesh.gear_radius, mesh.contact.pressure_angle, s, rate, local, local_rate, 1.0,
                                   mesh.contact.law, mesh.contact.gap, sums, loads)
             np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)

@@ -28,10 +28,10 @@ def mesh_flank_loads(system, mesh, time: np.ndarray, q: np.ndarray, q_rate: np.n
     (pairs, samples); the coast entry only for backlash). ``roll`` as in :func:`gearmj.system.evaluate`."""
     s = _roll(mesh, time, roll)
     size = system.size
-    tables = mesh.cycle.tables
+    tables = mesh.tables  # over the error period: eps_i of the manufacturing errors
     dte = mesh.dte_row(size)
     contact = mesh.contact
-    flanks = {"drive": flank_loads_along(tables, mesh.base_pitch, s, mesh.roll_speed, np.ascontiguousarray(q @ dte),
+    flanks = {"drive": flank_loads_along(tables, mesh.table_pitch, s, mesh.roll_speed, np.ascontiguousarray(q @ dte),
                                          np.ascontiguousarray(q_rate @ dte), contact.nonlinear)}
     if contact.coast.shape[1] > 0:
         local = np.zeros((6, size))

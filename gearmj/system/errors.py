@@ -23,15 +23,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 
+from gearmj.errors import AssumptionWarning
 from gearmj.deviations import (GearDeviations, error_period, extend_tables, gear_deviations, mesh_errors, pair_error,
                                tooth_pairs)
 from gearmj.geometry.helical import helical_geometry
 from gearmj.geometry.spur import SpurGeometry
 from gearmj.mesh.helical import HelicalMeshTables, error_loads, line_quadrature
-from gearmj.mesh.spur import MeshCycle
+from gearmj.mesh.spur import STIFFNESS, MeshCycle
 from gearmj.model.layout import first_tooth_angles, to_world_angle
 from gearmj.model.train import GearTrain, MeshPart
 
@@ -81,6 +83,34 @@ def mesh_deviations(train: GearTrain, mesh: MeshPart, geom: SpurGeometry) -> tup
     return result[0], result[1]
 
 
+def face_load_factor(mesh: MeshPart, geom: SpurGeometry, pinion: GearDeviations, gear: GearDeviations,
+                     mean_stiffness: float) -> float:
+    """ISO 6336-1 K_Hbeta = 1 + F_betay c_gamma / (2 F_m / b) of the lead slopes and misalignments of both gears
+    (full contact across the face, K_Hbeta <= 2): the mesh misalignment F_betay = |f_Hb,p + f_Hb,g + (phi_p + phi_g) b|
+    across the common face b, c_gamma = k_mean / b and F_m = T_p / r_bp (docs/orders.md, section 12)."""
+    face = min(mesh.pair.pinion.face_width, mesh.pair.gear.face_width)
+    gap = abs(pinion.lead_slope + gear.lead_slope + (pinion.misalignment + gear.misalignment) * face)
+    load = mesh.pair.operating.torque / geom.pinion.base_radius
+    if load <= 0:
+        return math.inf if gap > 0 else 1.0
+    return 1.0 + gap * mean_stiffness / face / (2.0 * load / face)
+
+
+def warn_face_load(mesh: MeshPart, factor: float, helical: bool) -> None:
+    """Say when the lead deviations leave the model: ignored by the transverse (dof 1, 6) law, or, in the 12-DOF law,
+    so large that part of the face would lift off (K_Hbeta > 2), which the linear law lets pull instead."""
+    if factor == 1.0:
+        return
+    if not helical:
+        warnings.warn(f"mesh {mesh.name}: lead_slope and misalignment change the load across the face (K_Hbeta = "
+                      f"{factor:.3g}, ISO 6336-1), not the transmission error of the transverse model; they are left "
+                      "out here (solver.dof 12 of a helical pair takes them).", AssumptionWarning, stacklevel=3)
+    elif factor > 2.0:
+        warnings.warn(f"mesh {mesh.name}: lead_slope and misalignment give a face load factor K_Hbeta = {factor:.3g} "
+                      "> 2 (ISO 6336-1): part of the face would lift off, which the linear 12-DOF law does not model "
+                      "(that part pulls).", AssumptionWarning, stacklevel=3)
+
+
 def has_errors(mesh: MeshPart) -> bool:
     """True when a gear of the mesh has an ``errors`` table."""
     return mesh.pair.pinion.errors is not None or mesh.pair.gear.errors is not None
@@ -93,6 +123,8 @@ def mesh_law_tables(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, cycle:
     if not has_errors(mesh):
         return None
     pinion, gear = mesh_deviations(train, mesh, geom)
+    warn_face_load(mesh, face_load_factor(mesh, geom, pinion, gear, float(cycle.tables[STIFFNESS].sum(axis=0).mean())),
+                   False)
     errors = mesh_errors(geom, pinion, gear, cycle.positions, error_period(pinion, gear))
     if not np.any(errors.error) and not np.any(errors.error_slope):
         return None
@@ -107,6 +139,7 @@ def helical_law_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, tab
     if not has_errors(mesh):
         return None
     pinion, gear = mesh_deviations(train, mesh, geom)
+    warn_face_load(mesh, face_load_factor(mesh, geom, pinion, gear, tables.mean_stiffness), True)
     cycles, positions = error_period(pinion, gear), tables.stiffness.shape[0]
     helical = helical_geometry(mesh.pair)
     roll = np.arange(cycles * positions) * (geom.base_pitch / positions)

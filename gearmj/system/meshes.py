@@ -88,11 +88,7 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
         law = {"cycle": cycle, "helical": None,
                "contact": mesh_contact(pair.mesh.contact, pair.mesh.backlash, cycle.tables, geom)}
         extended = mesh_law_tables(train, mesh, geom, cycle)
-        if extended is not None:
-            if law["contact"] is not None and law["contact"].nonlinear:
-                raise ModelError(f"mesh {mesh.name}: manufacturing errors ([<gear>.errors]) with mesh.contact = "
-                                 f"{pair.mesh.contact!r} are not modelled together; use the linear contact law or "
-                                 "leave the errors out.")
+        if extended is not None:  # a contact law reads eps_i of these tables too (the coast flanks have none)
             law |= {"error_tables": extended[0], "error_cycles": extended[1]}
     speed = pair.operating.speed
     hinge = {g: index[f"{next(s for s in train.shaft_of(g).stations if g in s)[0]}_rot"] for g in (mesh.pinion, mesh.gear)}
