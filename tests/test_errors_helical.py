@@ -22,6 +22,7 @@ import math
 import numpy as np
 import pytest
 
+from gearmj import AssumptionWarning
 from gearmj.analysis.orders import order_spectrum
 from gearmj.geometry.helical import helical_geometry
 from gearmj.lumped.run import run_lumped
@@ -30,7 +31,9 @@ from gearmj.model.loader import load_train
 from gearmj.system import compile_system
 from gearmj.system.compiled import apply_meshes, pack_meshes, reference_loads
 
-from conftest import MODELS
+from gearmj.system.errors import face_load_factor, mesh_deviations
+
+from conftest import MODELS, mujoco_run
 from test_errors_engines import displaced_tooth, frozen_static
 
 HELICAL = MODELS / "nasa_art_helical.toml"
@@ -63,7 +66,7 @@ def node_states(system, cycles: int):
 ])
 def test_lead_slope_and_misalignment_give_the_elastic_foundation_face_load(override, slope):
     """Mean over a mesh cycle of the LOA line load across the face: force T_p / r_bp (1e-6), first moment about the
-    face centre c f b^2 / 12 and K_Hbeta = 1 + 6 M / (F b) = 1 + f c / (2 F / b) (measured 2e-5; tolerance 1e-3)."""
+    face centre c f b^2 / 12 and K_Hbeta = 1 + 6 M / (F b) = 1 + f c / (2 F / b) (measured 7e-8; tolerance 1e-6)."""
     train = load_train(HELICAL, STIFF + UNIFORM + [override])
     system = compile_system(train, 12)
     mesh = system.meshes[0]
@@ -80,10 +83,23 @@ def test_lead_slope_and_misalignment_give_the_elastic_foundation_face_load(overr
     moment = (along * quad.z).sum(axis=(0, 2)).mean()
     assert force == pytest.approx(mesh.pair.operating.torque / mesh.pinion_radius, rel=1e-6)
     c = mesh.helical.mean_stiffness / FACE                                # c_gamma, N/m per m of face
-    assert moment == pytest.approx(c * slope * FACE**2 / 12, rel=1e-3)
+    assert moment == pytest.approx(c * slope * FACE**2 / 12, rel=1e-6)
     k_h_beta = 1 + 6 * abs(moment) / (force * FACE)
     iso = 1 + abs(slope) * c / (2 * force / FACE)                         # ISO 6336-1, full contact (K <= 2)
-    assert 1.1 < iso < 2 and k_h_beta == pytest.approx(iso, rel=1e-3)
+    assert 1.1 < iso < 2 and k_h_beta == pytest.approx(iso, rel=1e-6)
+    part = train.meshes["mesh"]                                           # consistency: the run's warning estimate
+    factor = face_load_factor(part, helical.transverse, *mesh_deviations(train, part, helical.transverse),
+                              mesh.helical.mean_stiffness)
+    assert factor == pytest.approx(k_h_beta, rel=1e-6)
+
+
+def test_lead_deviations_beyond_the_models_reach_are_said():
+    """Below dof 12 the lead slope is left out (with its K_Hbeta); in the 12-DOF law K_Hbeta > 2 (part of the face
+    would lift off) is said."""
+    with pytest.warns(AssumptionWarning, match=r"mesh mesh: lead_slope and misalignment .* left out here"):
+        compile_system(load_train(HELICAL, ['pinion.errors.lead_slope="10 um"']), 6)
+    with pytest.warns(AssumptionWarning, match=r"K_Hbeta = 3.9\d > 2 \(ISO 6336-1\): part of the face would lift"):
+        compile_system(load_train(HELICAL, ['pinion.errors.lead_slope="60 um"']), 12)
 
 
 def overlap_pulse_series(helical, height: float, teeth: int, orders: np.ndarray) -> np.ndarray:
@@ -103,7 +119,7 @@ def overlap_pulse_series(helical, height: float, teeth: int, orders: np.ndarray)
 
 def test_displaced_tooth_gives_the_overlap_scaled_pulse_spectrum():
     """Pinion tooth 0 standing 5 um proud, frozen-time static over a revolution: DTE shaft orders 1-60 equal the
-    closed form within the aliasing bound plus the supports' share (measured 6e-12 m against lines of 1e-7 m)."""
+    closed form (measured 9.1e-13 m = 2.3e-6 of the largest line, 4e-7 m: the supports' share and aliasing)."""
     height = 5 * UM
     train = load_train(HELICAL, STIFF + ONE_OVERLAP + [f"pinion.errors.pitch={displaced_tooth(25, height)}"])
     system = compile_system(train, 12)
@@ -113,7 +129,7 @@ def test_displaced_tooth_gives_the_overlap_scaled_pulse_spectrum():
     orders = np.arange(1, 61)
     got = order_spectrum(q @ mesh.dte_row(system.size), 1).at(orders)
     expected = overlap_pulse_series(helical_geometry(mesh.pair), height, 25, orders)
-    assert np.abs(got - expected).max() <= 1e-4 * np.abs(expected).max()
+    assert np.abs(got - expected).max() <= 1e-5 * np.abs(expected).max()
     spur_like = np.abs(expected[:5]) / np.abs(expected[0])                # the overlap lowers the higher orders
     assert np.all(np.diff(spur_like) < 0)
 
@@ -146,7 +162,7 @@ def test_a_uniform_error_moves_the_dte_by_itself_as_in_the_6_dof_model():
 @pytest.mark.slow
 def test_quasi_static_engine_run_carries_the_runout_at_the_gear_order():
     """Lumped engine (the compiled law of both engines), 12-DOF, 600 rpm, gear runout 8 um: the gear-order line of the
-    DTE is E to the inertial term (measured 1e-5; tolerance 1e-3), its phase that of -E cos(theta_g - phi)."""
+    DTE is E to the inertial term (measured 1.8e-6; tolerance 1e-4)."""
     runout = 8 * UM
     train = load_train(HELICAL, [f'gear.errors.runout="{runout / UM} um"', 'gear.errors.runout_phase="40 deg"',
                                  'operating.speed="600 rpm"'])
@@ -154,7 +170,20 @@ def test_quasi_static_engine_run_carries_the_runout_at_the_gear_order():
     spectrum = result.extra["spectrum"]
     orders, amplitude = np.array(spectrum["orders"]), np.array(spectrum["amplitude"]["dte_m"])
     line = amplitude[np.argmin(np.abs(orders - 25 / 31))]
-    assert line == pytest.approx(runout, rel=1e-3)
+    assert line == pytest.approx(runout, rel=1e-4)
+
+
+@pytest.mark.slow
+def test_mujoco_agrees_with_the_lumped_engine_on_an_errored_helical_run():
+    """Consistency (not physics): the MuJoCo callback reads the same error loads; pinion runout, gear lead slope and
+    misalignment, 12-DOF at 3000 rpm: the DTE and a bearing force spectrum within 1e-8 of their largest lines."""
+    train = load_train(HELICAL, ['pinion.errors.runout="4 um"', 'gear.errors.lead_slope="6 um"',
+                                 'gear.errors.misalignment="0.1 mrad"', 'operating.speed="3000 rpm"'])
+    lumped, mujoco = run_lumped(train, 12), mujoco_run(train)
+    for name in ("dte_m", "fpbx_n"):
+        a = np.array(lumped.extra["spectrum"]["amplitude"][name])
+        b = np.array(mujoco.extra["spectrum"]["amplitude"][name])[::2]  # two periods: every other bin
+        assert np.abs(a - b).max() < 1e-8 * a.max()
 
 
 def test_compiled_helical_error_law_equals_the_reference():
@@ -176,3 +205,23 @@ def test_compiled_helical_error_law_equals_the_reference():
         apply_meshes(q, rate, clock, 0.0, unforced, packed.ints, packed.floats, packed.work)
         apply_meshes(q, rate, clock, 1.0, bare, plain.ints, plain.floats, plain.work)
         assert np.array_equal(unforced, bare)
+
+
+@pytest.mark.slow
+def test_harmonic_balance_and_shooting_agree_on_a_one_cycle_error_period():
+    """Consistency (the dense periodic matrices against the compiled law): lead slope, misalignment and profile slope
+    repeat every mesh cycle, so HBM (10 harmonics) applies; at 2000 and 5000 rpm its DTE and bearing-force harmonics
+    equal shooting's within 1e-5 of the largest (measured 1.7e-6 and 4.5e-6), while the errors move them by 55-108 %."""
+    from gearmj.lumped.sweep import sweep
+
+    errors = ['pinion.errors.misalignment="0.2 mrad"', 'pinion.errors.profile_slope="-4 um"',
+              'gear.errors.lead_slope="10 um"']
+    speeds = [2000 * math.pi / 30, 5000 * math.pi / 30]
+    train = load_train(HELICAL, errors)
+    assert compile_system(train, 12).meshes[0].error_cycles == 1
+    hbm, shooting = (sweep(train, "speed", speeds, method).complex_harmonics for method in ("hbm", "shooting"))
+    perfect = sweep(load_train(HELICAL, []), "speed", speeds, "shooting").complex_harmonics
+    for name in ("dte_m", "fpbx_n"):
+        a, b, c = (np.asarray(h[name]) for h in (hbm, shooting, perfect))
+        assert np.abs(a - b).max() < 1e-5 * np.abs(b).max()
+        assert np.abs(b - c).max() > 0.3 * np.abs(c).max()
