@@ -1,10 +1,11 @@
 """Manufacturing errors in the 12-DOF helical law (He Ch. 6 with eps per contact-line slice; docs/orders.md, section 12).
 
 Independent checks (closed forms):
-- a lead slope or misalignment on the frozen-time static mesh (stiff supports, eps_beta = 1): the mean load
-  distribution across the face has the first moment c f_beta b^2 / 12 of a uniform elastic foundation of stiffness
-  c = k_mean / b per unit face width under the linear gap, and the face load factor ISO 6336-1's full-contact
-  K_Hbeta = 1 + F_betay c_gammabeta / (2 F_m / b); the mean LOA load is T_p / r_bp;
+- a lead slope or misalignment on the frozen-time static mesh (stiff supports, eps_alpha = eps_beta = 1): the mean
+  load distribution across the face has the first moment c f_beta b^2 / 12 of a uniform elastic foundation of
+  stiffness c = k_mean / b per unit face width under the linear gap, and the face load factor ISO 6336-1's
+  full-contact K_Hbeta = 1 + F_betay c_gammabeta / (2 F_m / b); the mean LOA load is T_p / r_bp; the law's mean
+  tilting loads on the two gears change by -+ that moment;
 - one displaced pinion tooth on the same mesh: the DTE at every shaft order is the Fourier series of the load-sharing
   pulse once per revolution -- the spur pulse of width L_AD times the helical overlap (1 - e^{-i w b tan beta_b}) /
   (i w b tan beta_b) -- within the aliasing bound of the table samples;
@@ -66,7 +67,8 @@ def node_states(system, cycles: int):
 ])
 def test_lead_slope_and_misalignment_give_the_elastic_foundation_face_load(override, slope):
     """Mean over a mesh cycle of the LOA line load across the face: force T_p / r_bp (1e-6), first moment about the
-    face centre c f b^2 / 12 and K_Hbeta = 1 + 6 M / (F b) = 1 + f c / (2 F / b) (measured 7e-8; tolerance 1e-6)."""
+    face centre c f b^2 / 12 and K_Hbeta = 1 + 6 M / (F b) = 1 + f c / (2 F / b) (measured 7e-8; tolerance 1e-6);
+    the law's mean tilting load on each gear -+M (measured 1.9e-6: the supports' compliance)."""
     train = load_train(HELICAL, STIFF + UNIFORM + [override])
     system = compile_system(train, 12)
     mesh = system.meshes[0]
@@ -87,6 +89,19 @@ def test_lead_slope_and_misalignment_give_the_elastic_foundation_face_load(overr
     k_h_beta = 1 + 6 * abs(moment) / (force * FACE)
     iso = 1 + abs(slope) * c / (2 * force / FACE)                         # ISO 6336-1, full contact (K <= 2)
     assert 1.1 < iso < 2 and k_h_beta == pytest.approx(iso, rel=1e-6)
+    # the tilting moment the engines apply: the law's mean load on the pinion's and gear's rocking theta_y (mesh
+    # frame) changes by -M and +M (the x-arms of the axial forces average out: each section's contact crosses the
+    # zone uniformly, and the sum of the load changes is zero)
+    perfect = compile_system(load_train(HELICAL, STIFF + UNIFORM), 12)
+    tilting = []
+    for case in (system, perfect):
+        _, _, q_case = node_states(case, 1)
+        law = case.meshes[0]
+        loads = -np.einsum("jab,jb->ja", law.helical.stiffness, q_case)
+        if law.error_loads is not None:
+            loads += law.error_loads[:, 0] + law.roll_speed * law.error_loads[:, 1]
+        tilting.append(loads.mean(axis=0)[[4, 10]])
+    assert tilting[0] - tilting[1] == pytest.approx([-moment, moment], rel=1e-5)   # measured 1.9e-6
     part = train.meshes["mesh"]                                           # consistency: the run's warning estimate
     factor = face_load_factor(part, helical.transverse, *mesh_deviations(train, part, helical.transverse),
                               mesh.helical.mean_stiffness)
