@@ -34,10 +34,11 @@ MAX_ENTRIES = 32
 #: integer block: kind, entries E, state addresses[MAX_ENTRIES], mesh rows[MAX_ENTRIES], pairs, positions, table
 #: address, damping-table address, phase mode, pinion-hinge address, and for a spur mesh its contact law
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address and per-pair table address; for a helical mesh
-#: with stiffness-proportional damping the rank r of its stiffness factors (0: none) and their address, and for a
-#: helical mesh with manufacturing errors the nodes of its error loads (0: none) and their address
+#: with stiffness-proportional damping the rank r of its stiffness factors (0: none) and their address
 INT_BLOCK = 2 + 2 * MAX_ENTRIES + 10
 TAIL = 2 + 2 * MAX_ENTRIES
+#: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
+HELICAL_ERRORS = TAIL + 8
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
@@ -120,14 +121,14 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             tables += [stiff, damp]
             floats[m, MAX_ENTRIES + 5] = proportional_damping(stiff, damp)
             factors = stiffness_factors(stiff) if floats[m, MAX_ENTRIES + 5] >= 0.0 else None
+            if mesh.error_loads is not None:  # the unloaded error's loads over the error period
+                errors = np.ascontiguousarray(mesh.error_loads, dtype=np.float64)
+                ints[m, HELICAL_ERRORS:HELICAL_ERRORS + 2] = errors.shape[0], errors.ctypes.data
+                floats[m, CONTACT] = mesh.table_pitch
+                tables.append(errors)
             if factors is not None:  # K_j = L_j R_j^T of low rank: the law reads the factors
                 ints[m, TAIL + 6:TAIL + 8] = factors.shape[3], factors.ctypes.data
                 tables.append(factors)
-            if mesh.error_loads is not None:  # the unloaded error's loads over the error period
-                errors = np.ascontiguousarray(mesh.error_loads, dtype=np.float64)
-                ints[m, TAIL + 8:TAIL + 10] = errors.shape[0], errors.ctypes.data
-                floats[m, CONTACT] = mesh.table_pitch
-                tables.append(errors)
         ints[m, TAIL + 4] = PHASES[phase]
         ints[m, TAIL + 5] = addresses[mesh.pinion_hinge]
         floats[m, MAX_ENTRIES:MAX_ENTRIES + 5] = (mesh.pinion_radius, mesh.gear_radius,
@@ -208,8 +209,8 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
         else:
             damping = carray(f64_at(ints[m, tail + 3]), (samples, 12, 12))
             blended_helical_loads(stiffness, damping, roll / pitch, local, local_rate, loads)
-        if ints[m, tail + 8] > 0:  # the loads of the unloaded error over its period
-            errors = carray(f64_at(ints[m, tail + 9]), (ints[m, tail + 8], 2, 12))
+        if ints[m, HELICAL_ERRORS] > 0:  # the loads of the unloaded error over its period
+            errors = carray(f64_at(ints[m, HELICAL_ERRORS + 1]), (ints[m, HELICAL_ERRORS], 2, 12))
             add_blended_error_loads(errors, roll / floats[m, CONTACT], roll_rate, forced, loads)
         for k in range(count):  # and scatter the loads back through the transposed selection
             out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
@@ -218,8 +219,7 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
 def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, roll: dict | None = None) -> np.ndarray:
     """The mesh loads on the coordinates (n,) in plain Python/numpy: the reference :func:`apply_meshes` is tested
     against (spur: :func:`gearmj.mesh.spur.mesh_loads` at the two table positions, blended; a spur mesh with a
-    contact law: :func:`gearmj.mesh.contact.blended_contact_loads`; helical: the tables blended, plus the error
-    loads over their period). ``roll`` maps mesh
+    contact law: :func:`gearmj.mesh.contact.blended_contact_loads`; helical: the tables blended). ``roll`` maps mesh
     names to (s, ds/dt) (default: the nominal phase at ``clock``)."""
     out = np.zeros(system.size)
     for mesh in system.meshes:
