@@ -125,7 +125,8 @@ class GearErrors:
     profile_form_waves: int = field(default=1, metadata={
         "integer": True, "doc": "whole waves of the profile form deviation over the active profile (>= 1)"})
     lead_slope: float = quantity("length", 0.0, "helix slope deviation f_Hb over the face width "
-                                 "(plus material at +z positive), m; zero mean over the face: not in the 6-DOF model")
+                                 "(plus material at +z positive), m; zero mean over the face: only the 12-DOF "
+                                 "helical law takes it (K_Hbeta)")
     misalignment: float = quantity("angle", 0.0, "tilt of this gear's axis in the plane of action "
                                    "(plus material growing towards +z positive), rad; as lead_slope")
 
