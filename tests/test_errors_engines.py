@@ -195,9 +195,9 @@ def test_hunting_period_shooting_equals_the_plain_monodromy():
 
 
 @pytest.mark.parametrize("override, match", [
-    ('pinion.errors.runout="-3 um"', "pinion.errors.runout = -3e-06 m must be >= 0"),
+    ('pinion.errors.runout="-3 um"', r"pinion.errors.runout = -3 um is outside the plausible range \[0, 1000\] um"),
     ('pinion.errors.pitch=["1 um", "-1 um"]', "pinion.errors.pitch has 2 values; pinion has 25 teeth"),
-    ("gear.errors.grade=12", "gear.errors.grade = 12 is not an ISO 1328-1:2013 flank tolerance class"),
+    ("gear.errors.grade=12", r"gear.errors.grade = 12 is outside the plausible range \[1, 11\]"),
     ('gear.errors.runot="1 um"', "did you mean 'gear.errors.runout'"),
 ])
 def test_bad_error_tables_of_a_pair_file_name_the_field(override, match):
@@ -205,11 +205,10 @@ def test_bad_error_tables_of_a_pair_file_name_the_field(override, match):
         compile_system(load_train(SPUR, [override]))
 
 
-def test_planetary_gears_and_contact_laws_refuse_errors():
+def test_planetary_gears_refuse_errors():
+    """(Errors with a contact law: tests/test_errors_contact.py.)"""
     with pytest.raises(ModelError, match="planetary.stage.sun.errors: manufacturing errors of planetary gears are not"):
         load_train(MODELS / "planetary_set.toml", ['planetary.stage.sun.errors.runout="2 um"'])
-    with pytest.raises(ModelError, match="with mesh.contact = 'unilateral' are not modelled together"):
-        compile_system(load_train(SPUR, ['pinion.errors.runout="2 um"', 'mesh.contact="unilateral"']))
 
 
 def test_train_gear_errors_are_named_by_their_gear():
@@ -219,13 +218,12 @@ def test_train_gear_errors_are_named_by_their_gear():
 
 @pytest.mark.slow
 def test_errors_beyond_the_models_reach_are_refused_or_fall_back(monkeypatch):
-    """The 12-DOF law has no errors (refused); a harmonic balance over a hunting period is refused; a period longer
-    than MAX_ERROR_CYCLES (here lowered to 500 for the 775 cycles of the two-stage train with runout on every gear)
-    gives no period: the run says so and integrates in time."""
+    """A harmonic balance over a hunting period is refused; a period longer than MAX_ERROR_CYCLES (here lowered to
+    500 for the 775 cycles of the two-stage train with runout on every gear) gives no period: the run says so and
+    integrates in time. (The 12-DOF helical law takes the errors: tests/test_errors_helical.py.)"""
     helical = MODELS / "nasa_art_helical.toml"
-    with pytest.raises(ModelError, match="not modelled in the 12-DOF helical law; use dof 6"):
-        compile_system(load_train(helical, ['pinion.errors.runout="2 um"']), 12)
-    assert compile_system(load_train(helical, ['pinion.errors.runout="2 um"']), 6).meshes[0].error_cycles == 25
+    for dof in (6, 12):
+        assert compile_system(load_train(helical, ['pinion.errors.runout="2 um"']), dof).meshes[0].error_cycles == 25
     from gearmj.lumped.sweep import sweep
 
     with pytest.raises(ModelError, match="repeat only after 775 mesh cycles .* use --method shooting"):

@@ -22,8 +22,8 @@ from numba import carray, types
 from numba.core.extending import intrinsic
 
 from gearmj.mesh.contact import LINEAR, blended_contact_loads
-from gearmj.mesh.helical import (blended_helical_factor_loads, blended_helical_loads, blended_helical_stiffness_loads,
-                                 stiffness_factors)
+from gearmj.mesh.helical import (add_blended_error_loads, blended_helical_factor_loads, blended_helical_loads,
+                                 blended_helical_stiffness_loads, stiffness_factors)
 from gearmj.mesh.spur import CONDENSED, blended_condensed, condensed_tables, mesh_loads, periodic_cell
 
 SPUR, HELICAL = 0, 1
@@ -37,10 +37,14 @@ MAX_ENTRIES = 32
 #: with stiffness-proportional damping the rank r of its stiffness factors (0: none) and their address
 INT_BLOCK = 2 + 2 * MAX_ENTRIES + 10
 TAIL = 2 + 2 * MAX_ENTRIES
-#: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, base pitch, roll speed, roll offset, and for a helical mesh
+#: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
+HELICAL_ERRORS = TAIL + 8
+#: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
+#: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
 #: then for a spur mesh per entry its load per unit normal load, friction force and the two friction moments
-#: and for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad)
+#: and for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad); for a helical mesh
+#: with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
 CONTACT = LOADS + 4 * MAX_ENTRIES
 FLOAT_BLOCK = CONTACT + 2
@@ -102,9 +106,9 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             tables.append(table)
             load_rows = spur_load_rows(mesh.pinion_radius, mesh.gear_radius)
             floats[m, LOADS:LOADS + 4 * count] = (mesh.selection[rows, slots][:, None] * load_rows[rows]).ravel()
-            if mesh.nonlinear:  # the contact law needs the per-pair tables and the coast flanks
-                full = np.ascontiguousarray(mesh.cycle.tables, dtype=np.float64)
-                coast = np.ascontiguousarray(mesh.contact.coast, dtype=np.float64)
+            if mesh.nonlinear:  # the contact law needs the per-pair tables (over the error period) and the coast flanks
+                full = np.ascontiguousarray(mesh.tables, dtype=np.float64)
+                coast = np.ascontiguousarray(coast_over_period(mesh), dtype=np.float64)
                 ints[m, TAIL + 6:TAIL + 10] = (mesh.contact.law, coast.shape[1],
                                                coast.ctypes.data if coast.shape[1] else full.ctypes.data,
                                                full.ctypes.data)
@@ -117,14 +121,25 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             tables += [stiff, damp]
             floats[m, MAX_ENTRIES + 5] = proportional_damping(stiff, damp)
             factors = stiffness_factors(stiff) if floats[m, MAX_ENTRIES + 5] >= 0.0 else None
+            if mesh.error_loads is not None:  # the unloaded error's loads over the error period
+                errors = np.ascontiguousarray(mesh.error_loads, dtype=np.float64)
+                ints[m, HELICAL_ERRORS:HELICAL_ERRORS + 2] = errors.shape[0], errors.ctypes.data
+                floats[m, CONTACT] = mesh.table_pitch
+                tables.append(errors)
             if factors is not None:  # K_j = L_j R_j^T of low rank: the law reads the factors
                 ints[m, TAIL + 6:TAIL + 8] = factors.shape[3], factors.ctypes.data
                 tables.append(factors)
         ints[m, TAIL + 4] = PHASES[phase]
         ints[m, TAIL + 5] = addresses[mesh.pinion_hinge]
-        floats[m, MAX_ENTRIES:MAX_ENTRIES + 5] = (mesh.pinion_radius, mesh.gear_radius, mesh.table_pitch,
+        floats[m, MAX_ENTRIES:MAX_ENTRIES + 5] = (mesh.pinion_radius, mesh.gear_radius,
+                                                  mesh.table_pitch if mesh.kind == "spur" else mesh.base_pitch,
                                                   mesh.roll_speed, mesh.roll_offset)
     return PackedMeshes(ints[:len(system.meshes)], floats[:len(system.meshes)], tuple(tables), np.zeros((4, 12)))
+
+
+def coast_over_period(mesh) -> np.ndarray:
+    """The coast-flank tables of a spur mesh with a contact law repeated over its error period (no coast errors)."""
+    return np.tile(mesh.contact.coast, (1, 1, mesh.error_cycles))
 
 
 def proportional_damping(stiffness: np.ndarray, damping: np.ndarray) -> float:
@@ -194,6 +209,9 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
         else:
             damping = carray(f64_at(ints[m, tail + 3]), (samples, 12, 12))
             blended_helical_loads(stiffness, damping, roll / pitch, local, local_rate, loads)
+        if ints[m, HELICAL_ERRORS] > 0:  # the loads of the unloaded error over its period
+            errors = carray(f64_at(ints[m, HELICAL_ERRORS + 1]), (ints[m, HELICAL_ERRORS], 2, 12))
+            add_blended_error_loads(errors, roll / floats[m, CONTACT], roll_rate, forced, loads)
         for k in range(count):  # and scatter the loads back through the transposed selection
             out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
 
@@ -210,7 +228,7 @@ def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, rol
         s, rate = (roll or {}).get(mesh.name, (mesh.roll_speed * clock + mesh.roll_offset, mesh.roll_speed))
         if mesh.nonlinear:
             loads, sums = np.zeros(6), np.zeros(4)
-            blended_contact_loads(mesh.cycle.tables, mesh.contact.coast, mesh.base_pitch, mesh.pinion_radius,
+            blended_contact_loads(mesh.tables, coast_over_period(mesh), mesh.table_pitch, mesh.pinion_radius,
                                   mesh.gear_radius, mesh.contact.pressure_angle, s, rate, local, local_rate, 1.0,
                                   mesh.contact.law, mesh.contact.gap, sums, loads)
             np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
@@ -225,5 +243,9 @@ def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, rol
             j0, j1, w = periodic_cell(s / mesh.base_pitch, mesh.helical.stiffness.shape[0])
             below, above = (-(mesh.helical.stiffness[j] @ local + mesh.helical.damping[j] @ local_rate)
                             for j in (j0, j1))
-        np.add.at(out, list(mesh.indices), mesh.selection.T @ ((1.0 - w) * below + w * above))
+        loads = (1.0 - w) * below + w * above
+        if mesh.kind == "helical" and mesh.error_loads is not None:
+            e0, e1, v = periodic_cell(s / mesh.table_pitch, mesh.error_loads.shape[0])
+            loads = loads + np.array([1.0, rate]) @ ((1.0 - v) * mesh.error_loads[e0] + v * mesh.error_loads[e1])
+        np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
     return out

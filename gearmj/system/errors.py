@@ -12,18 +12,28 @@ it with another tooth: the tooth k touching there at t = 0 follows from the toot
 (:mod:`gearmj.model.layout`), tooth j standing j pitches behind tooth 0 against the rotation. Its runout phase is
 the rotation at which the eccentricity most closes the first mesh; the second mesh closes along another direction
 (+LOA for a pinion, -LOA for a gear), reached after a rotation by the angle between the two directions.
+
+The 12-DOF helical law (:func:`helical_law_errors`) takes eps at every quadrature point of its contact lines: line i of
+cycle c belongs to the same tooth pair as spur row i (line n enters at the corner (L_XA, +W/2) at s = 0, as spur row n
+enters at A), and the lead slope and misalignment, linear in z, load the face ends unequally
+(:func:`gearmj.mesh.helical.error_loads`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 
-from gearmj.deviations import GearDeviations, error_period, extend_tables, gear_deviations, mesh_errors
+from gearmj.errors import AssumptionWarning
+from gearmj.deviations import (GearDeviations, error_period, extend_tables, gear_deviations, mesh_errors, pair_error,
+                               tooth_pairs)
+from gearmj.geometry.helical import helical_geometry
 from gearmj.geometry.spur import SpurGeometry
-from gearmj.mesh.spur import MeshCycle
+from gearmj.mesh.helical import HelicalMeshTables, error_loads, line_quadrature
+from gearmj.mesh.spur import STIFFNESS, MeshCycle
 from gearmj.model.layout import first_tooth_angles, to_world_angle
 from gearmj.model.train import GearTrain, MeshPart
 
@@ -73,6 +83,34 @@ def mesh_deviations(train: GearTrain, mesh: MeshPart, geom: SpurGeometry) -> tup
     return result[0], result[1]
 
 
+def face_load_factor(mesh: MeshPart, geom: SpurGeometry, pinion: GearDeviations, gear: GearDeviations,
+                     mean_stiffness: float) -> float:
+    """ISO 6336-1 K_Hbeta = 1 + F_betay c_gamma / (2 F_m / b) of the lead slopes and misalignments of both gears
+    (full contact across the face, K_Hbeta <= 2): the mesh misalignment F_betay = |f_Hb,p + f_Hb,g + (phi_p + phi_g) b|
+    across the common face b, c_gamma = k_mean / b and F_m = T_p / r_bp (docs/orders.md, section 12)."""
+    face = min(mesh.pair.pinion.face_width, mesh.pair.gear.face_width)
+    gap = abs(pinion.lead_slope + gear.lead_slope + (pinion.misalignment + gear.misalignment) * face)
+    load = mesh.pair.operating.torque / geom.pinion.base_radius
+    if load <= 0:
+        return math.inf if gap > 0 else 1.0
+    return 1.0 + gap * mean_stiffness / face / (2.0 * load / face)
+
+
+def warn_face_load(mesh: MeshPart, factor: float, helical: bool) -> None:
+    """Say when the lead deviations leave the model: ignored by the transverse (dof 1, 6) law, or, in the 12-DOF law,
+    so large that part of the face would lift off (K_Hbeta > 2), which the linear law lets pull instead."""
+    if factor == 1.0:
+        return
+    if not helical:
+        warnings.warn(f"mesh {mesh.name}: lead_slope and misalignment change the load across the face (K_Hbeta = "
+                      f"{factor:.3g}, ISO 6336-1), not the transmission error of the transverse model; they are left "
+                      "out here (solver.dof 12 of a helical pair takes them).", AssumptionWarning, stacklevel=3)
+    elif factor > 2.0:
+        warnings.warn(f"mesh {mesh.name}: lead_slope and misalignment give a face load factor K_Hbeta = {factor:.3g} "
+                      "> 2 (ISO 6336-1): part of the face would lift off, which the linear 12-DOF law does not model "
+                      "(that part pulls).", AssumptionWarning, stacklevel=3)
+
+
 def has_errors(mesh: MeshPart) -> bool:
     """True when a gear of the mesh has an ``errors`` table."""
     return mesh.pair.pinion.errors is not None or mesh.pair.gear.errors is not None
@@ -85,7 +123,32 @@ def mesh_law_tables(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, cycle:
     if not has_errors(mesh):
         return None
     pinion, gear = mesh_deviations(train, mesh, geom)
+    warn_face_load(mesh, face_load_factor(mesh, geom, pinion, gear, float(cycle.tables[STIFFNESS].sum(axis=0).mean())),
+                   False)
     errors = mesh_errors(geom, pinion, gear, cycle.positions, error_period(pinion, gear))
     if not np.any(errors.error) and not np.any(errors.error_slope):
         return None
     return extend_tables(cycle.tables, errors), errors.cycles
+
+
+def helical_law_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, tables: HelicalMeshTables
+                       ) -> tuple[np.ndarray, int] | None:
+    """The error loads (cycles P, 2, 12) of the 12-DOF helical law (:func:`gearmj.mesh.helical.error_loads`) on the
+    P table nodes per cycle of ``tables`` over the error period, and that period in mesh cycles; None without
+    deviations (module docstring)."""
+    if not has_errors(mesh):
+        return None
+    pinion, gear = mesh_deviations(train, mesh, geom)
+    warn_face_load(mesh, face_load_factor(mesh, geom, pinion, gear, tables.mean_stiffness), True)
+    cycles, positions = error_period(pinion, gear), tables.stiffness.shape[0]
+    helical = helical_geometry(mesh.pair)
+    roll = np.arange(cycles * positions) * (geom.base_pitch / positions)
+    quad = line_quadrature(helical, roll)
+    teeth = [np.repeat(t, positions, axis=1)[..., None] for t in tooth_pairs(pinion.teeth, gear.teeth, helical.pairs,
+                                                                               cycles)]
+    error, slope = pair_error(geom, pinion, gear, teeth[0], teeth[1], roll[None, :, None], quad.x, quad.z,
+                              helical.face_width)
+    error, slope = np.broadcast_to(error, quad.x.shape), np.broadcast_to(slope, quad.x.shape)
+    if not np.any(error) and not np.any(slope):
+        return None
+    return error_loads(mesh.pair, tables, roll, error, slope), cycles
