@@ -80,3 +80,45 @@ def test_speed_sweep_builder_equals_assembly_at_each_speed(friction):
         assert reused.period == pytest.approx(direct.period, rel=1e-14)
         for name in ("mass", "damping", "stiffness", "force"):
             assert np.allclose(getattr(reused, name), getattr(direct, name), rtol=1e-12, atol=0), name
+
+
+def _assert_same(scaled, built, path: str = "system") -> None:
+    """Equal field by field: floats and arrays to 1e-14 relative, everything else exactly."""
+    import dataclasses
+
+    if dataclasses.is_dataclass(built) and not isinstance(built, type):
+        assert type(scaled) is type(built), path
+        for field in dataclasses.fields(built):
+            _assert_same(getattr(scaled, field.name), getattr(built, field.name), f"{path}.{field.name}")
+    elif isinstance(built, (tuple, list)):
+        assert len(scaled) == len(built), path
+        for k, (a, b) in enumerate(zip(scaled, built)):
+            _assert_same(a, b, f"{path}[{k}]")
+    elif isinstance(built, dict):
+        assert scaled.keys() == built.keys(), path
+        for key in built:
+            _assert_same(scaled[key], built[key], f"{path}[{key!r}]")
+    elif isinstance(built, np.ndarray):
+        assert scaled.shape == built.shape and np.allclose(scaled, built, rtol=1e-14, atol=0), path
+    elif isinstance(built, float):
+        assert scaled == pytest.approx(built, rel=1e-14, abs=0), path
+    else:
+        assert scaled == built, path
+
+
+@pytest.mark.parametrize("name, dof, overrides", [
+    ("nasa_art_spur", 6, []), ("nasa_art_spur", 1, []), ("nasa_art_helical", 12, []), ("nasa_art_helical", 6, []),
+    ("nasa_spur_perfect", 6, ['friction.model="coulomb"']), ("nasa_art_spur_train", 6, []),
+    ("two_stage_drivetrain", 6, ['mesh.stage2.friction.model="coulomb"']), ("three_stage_reduction", 6, [])])
+def test_speed_scaled_train_system_equals_the_compiled_one(name, dof, overrides):
+    """Consistency: a speed sweep's systems scaled from the first (:func:`scaled_train`: speeds and periods only)
+    equal, field by field, the systems compiled from the model at each speed."""
+    from gearmj.lumped.sweep import scaled_train, speed_invariant, train_builder
+    from gearmj.model.loader import load_train
+
+    train = load_train(model_path(name), overrides)
+    assert speed_invariant(train, "speed")
+    build, speed = train_builder(train, "speed", dof), train.drive.speed
+    scaled = scaled_train(build(speed), speed)
+    for factor in (0.37, 2.9):
+        _assert_same(scaled(factor * speed), build(factor * speed))

@@ -52,14 +52,17 @@ def natural_frequencies(system: TrainSystem) -> Frequencies:
 def run_lumped(model: GearPair | GearTrain, dof: int | None = None, method: str | None = None,
                cycles: int | None = None, steps_per_cycle: int | None = None, harmonics: int | None = None,
                integrator: str = "rk4", system: TrainSystem | None = None, progress: bool = False,
-               frequencies: Frequencies | None = None, periodic: PeriodicSystem | None = None) -> RunResult:
+               frequencies: Frequencies | None = None, periodic: PeriodicSystem | None = None,
+               order_spectrum: bool = True) -> RunResult:
     """Dynamic response of a pair or a train by the lumped engine; unset arguments come from ``solver``.
 
     ``method = "shooting"`` gives the exact periodic steady state over the common period; ``"time"`` integrates
     ``cycles`` cycles of the first mesh from the static deflection of the time-averaged system and analyses the
     last half (whole common periods). A ready ``system`` skips the compilation, ready ``frequencies`` (of a system
     that differs from it only in speed) the modal analysis, a ready dense form ``periodic`` of ``system`` its
-    sampling (shooting); ``progress`` shows a tqdm bar for the time method. The JSON extras carry the time-averaged natural frequencies (He 2.21, 4.18).
+    sampling (shooting); ``progress`` shows a tqdm bar for the time method. The JSON extras carry the time-averaged
+    natural frequencies (He 2.21, 4.18) and, with ``order_spectrum``, the shaft-order ``spectrum`` (a sweep keeps
+    only the mesh harmonics and leaves it out).
     """
     train = as_train(model)
     solver = train.solver
@@ -121,7 +124,7 @@ def run_lumped(model: GearPair | GearTrain, dof: int | None = None, method: str 
     warnings += assumption_warnings(outputs, multiplier, h, f_max)
     extra = {"method": method, "steps_per_cycle": steps, "integrator": integrator,
              "natural_frequencies_hz": frequencies.averaged_hz.tolist()}
-    if periods is not None:
+    if periods is not None and order_spectrum:
         extra["spectrum"] = shaft_order_spectra(outputs, periods * common.cycles[0], system.reference.pair.pinion.teeth,
                                                 orders)
     return RunResult("lumped", system.dof, trajectory.time, outputs, 1.0 / system.reference.period, spectra,

@@ -127,6 +127,30 @@ def scaled_periodic(system: TrainSystem, speed: float) -> Callable[[float], Peri
     return lambda value: dataclasses.replace(base, period=base.period * speed / float(value))
 
 
+def scaled_train(system: TrainSystem, speed: float) -> Callable[[float], TrainSystem]:
+    """``value -> TrainSystem`` at drive speed ``value`` from ``system`` at drive speed ``speed``, for a
+    :func:`speed_invariant` sweep: only the nominal speeds (of the coordinates, each mesh's operating speed and roll
+    speed) and the periods (each mesh's, a helical law's and the common one) depend on speed; the laws, springs,
+    outputs and bodies are shared (tested field by field against :func:`train_builder` on every bundled model)."""
+
+    def mesh_at(mesh, factor: float):
+        operating = dataclasses.replace(mesh.pair.operating, speed=mesh.pair.operating.speed * factor)
+        helical = None if mesh.helical is None else dataclasses.replace(mesh.helical, period=mesh.helical.period / factor)
+        return dataclasses.replace(mesh, pair=dataclasses.replace(mesh.pair, operating=operating), helical=helical,
+                                   period=mesh.period / factor, roll_speed=mesh.roll_speed * factor)
+
+    def at(value: float) -> TrainSystem:
+        factor = float(value) / speed
+        coordinates = tuple(dataclasses.replace(c, speed=c.speed * factor) if c.speed else c
+                            for c in system.coordinates)
+        common = system.period
+        period = common if common.period is None else dataclasses.replace(common, period=common.period / factor)
+        return dataclasses.replace(system, coordinates=coordinates, meshes=tuple(mesh_at(m, factor) for m in
+                                                                                 system.meshes), period=period)
+
+    return at
+
+
 def system_builder(model: GearPair | GearTrain, axis: str, dof: int | None = None
                    ) -> Callable[[float], PeriodicSystem]:
     """``value -> PeriodicSystem`` (the dense form of :func:`train_builder`: HBM, Campbell diagrams)."""
@@ -158,6 +182,7 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
     if speed_invariant(train, axis) and len(values) > 1:  # computed once for the sweep (the systems share them)
         first = build(values[0])
         frequencies = natural_frequencies(first)
+        build = scaled_train(first, values[0])
         if method == "shooting" and dense(first, reduction(first)):
             scaled = scaled_periodic(first, values[0])
     from tqdm import tqdm
@@ -166,7 +191,8 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
     multipliers, messages, separation = [], [], []
     for value in tqdm(values, disable=not progress, desc=f"{method} sweep", unit="pt"):
         result = run_lumped(train, dof, method, cycles, steps_per_cycle, orders, system=build(value),
-                            frequencies=frequencies, periodic=None if scaled is None else scaled(value))
+                            frequencies=frequencies, periodic=None if scaled is None else scaled(value),
+                            order_spectrum=False)
         for mesh, spectra in result.mesh_complex_harmonics().items():
             for name, harmonic in spectra.items():
                 rows.setdefault(mesh, {}).setdefault(name, []).append(harmonic)
