@@ -78,21 +78,19 @@ def mesh_harmonics(time: np.ndarray, outputs: dict[str, np.ndarray], meshes: lis
     several: {mesh: {output: harmonics}}.
     """
     result = {}
+    stacked = np.array(list(outputs.values()), dtype=float) if periods is not None else None
     for name, period, cycles in meshes:
-        spectra = {}
-        if periods is not None:
-            start = time[0]
-        else:
-            count = int((time[-1] - time[0]) / period + 1e-9)
-            start = _resampled_grid(time, period, per_period, max(count, 1))[0]
+        if periods is not None:  # every output in one transform (row by row the same numbers as one by one)
+            shift = np.exp(-2j * np.pi * np.arange(1, orders + 1) * time[0] / period)
+            result[name] = dict(zip(outputs, order_harmonics(stacked, periods * cycles, orders) * shift))
+            continue
+        count = int((time[-1] - time[0]) / period + 1e-9)
+        start = _resampled_grid(time, period, per_period, max(count, 1))[0]
         shift = np.exp(-2j * np.pi * np.arange(1, orders + 1) * start / period)
+        spectra = {}
         for output, values in outputs.items():
-            if periods is not None:
-                harmonics = order_harmonics(values, periods * cycles, orders)
-            else:
-                record, count = resampled_periods(time, values, period, per_period)
-                harmonics = mesh_order_harmonics(record, count, orders)
-            spectra[output] = harmonics * shift
+            record, count = resampled_periods(time, values, period, per_period)
+            spectra[output] = mesh_order_harmonics(record, count, orders) * shift
         result[name] = spectra
     return next(iter(result.values())) if len(meshes) == 1 else result
 

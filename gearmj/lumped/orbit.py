@@ -136,11 +136,13 @@ def _physical(trajectory: Trajectory, basis: Reduction) -> Trajectory:
     return Trajectory(trajectory.time, trajectory.q @ e.T, trajectory.q_rate @ e.T)
 
 
-def steady_state(system: TrainSystem, steps: int, integrator: str = "rk4", periodic: PeriodicSystem | None = None
-                 ) -> SteadyState:
+def steady_state(system: TrainSystem, steps: int, integrator: str = "rk4", periodic: PeriodicSystem | None = None,
+                 basis: Reduction | None = None) -> SteadyState:
     """The periodic response over the common period at ``steps`` RK4 steps (+ 1 states, physical coordinates) and
-    the Floquet multipliers; ``periodic``: the ready dense form of ``system`` (used when the dense form is)."""
-    basis = reduction(system)
+    the Floquet multipliers; ``periodic``: the ready dense form of ``system`` (used when the dense form is),
+    ``basis``: its ready :func:`gearmj.system.reduction` (of a system that differs from it only in speed: the
+    expansion and ``damped``, which are all that is read, do not depend on speed)."""
+    basis = reduction(system) if basis is None else basis
     if dense(system, basis):
         periodic = periodic_system(system) if periodic is None else periodic
         steady = periodic_steady_state(periodic, steps, integrator)

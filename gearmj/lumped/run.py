@@ -26,7 +26,7 @@ from gearmj.lumped.system import PeriodicSystem
 from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 from gearmj.sanity import check_growth, require_finite, resolution_change
-from gearmj.system import TrainSystem, assumption_warnings, compile_system, evaluate, static_state
+from gearmj.system import Reduction, TrainSystem, assumption_warnings, compile_system, evaluate, static_state
 from gearmj.system.outputs import mesh_summary, pair_load_outputs
 from gearmj.system.timestep import check_rk4_stability, highest_natural_frequency, lumped_steps, table_positions
 
@@ -53,14 +53,14 @@ def run_lumped(model: GearPair | GearTrain, dof: int | None = None, method: str 
                cycles: int | None = None, steps_per_cycle: int | None = None, harmonics: int | None = None,
                integrator: str = "rk4", system: TrainSystem | None = None, progress: bool = False,
                frequencies: Frequencies | None = None, periodic: PeriodicSystem | None = None,
-               order_spectrum: bool = True) -> RunResult:
+               basis: Reduction | None = None, order_spectrum: bool = True) -> RunResult:
     """Dynamic response of a pair or a train by the lumped engine; unset arguments come from ``solver``.
 
     ``method = "shooting"`` gives the exact periodic steady state over the common period; ``"time"`` integrates
     ``cycles`` cycles of the first mesh from the static deflection of the time-averaged system and analyses the
     last half (whole common periods). A ready ``system`` skips the compilation, ready ``frequencies`` (of a system
     that differs from it only in speed) the modal analysis, a ready dense form ``periodic`` of ``system`` its
-    sampling (shooting); ``progress`` shows a tqdm bar for the time method. The JSON extras carry the time-averaged
+    sampling and a ready ``basis`` (its :func:`gearmj.system.reduction`) the reduction (shooting); ``progress`` shows a tqdm bar for the time method. The JSON extras carry the time-averaged
     natural frequencies (He 2.21, 4.18) and, with ``order_spectrum``, the shaft-order ``spectrum`` (a sweep keeps
     only the mesh harmonics and leaves it out).
     """
@@ -97,7 +97,7 @@ def run_lumped(model: GearPair | GearTrain, dof: int | None = None, method: str 
         method = "time"
     per_period = steps * common.cycles[0]
     if method == "shooting":
-        steady = steady_state(system, per_period, integrator, periodic)
+        steady = steady_state(system, per_period, integrator, periodic, basis)
         multiplier, trajectory, periods = steady.max_multiplier, _trim(steady.trajectory, per_period), 1
     else:
         cycles = solver.cycles if cycles is None else cycles

@@ -158,7 +158,7 @@ def _mapped_steady_state(system: PeriodicSystem, steps: int, terms: np.ndarray, 
         n = system.size
         blocks = [np.concatenate([index, n + index]) for index in (np.flatnonzero(~downstream),
                                                                      np.flatnonzero(downstream))]
-        multipliers = np.concatenate([np.linalg.eigvals(phi[np.ix_(b, b)]) for b in blocks])
+        multipliers = np.concatenate([np.linalg.eigvals(phi[b][:, b]) for b in blocks])
     else:
         multipliers = np.linalg.eigvals(phi)
     return SteadyState(_trajectory(system, steps, orbit), multipliers)

@@ -76,9 +76,10 @@ def rk4_terms(stiff: np.ndarray, damp: np.ndarray, force: np.ndarray, steps: int
 
 
 def step_maps(terms: np.ndarray, h: float) -> np.ndarray:
-    """(steps, 2n + 1, 2n + 1) RK4 step maps S_k of y = (z, 1) for the step ``h`` (s) from :func:`rk4_terms`."""
+    """(steps, 2n + 1, 2n + 1) RK4 step maps S_k of y = (z, 1) for the step ``h`` (s) from :func:`rk4_terms` (one
+    product of the four factors with the terms, then the identity)."""
     factors = np.array([h / 6.0, h**2 / 6.0, h**3 / 12.0, h**4 / 24.0])
-    maps = np.tensordot(factors, terms, axes=1)
+    maps = np.matmul(factors, terms.reshape(4, -1)).reshape(terms.shape[1:])
     diagonal = np.arange(maps.shape[1])
     maps[:, diagonal, diagonal] += 1.0
     return maps
@@ -91,31 +92,34 @@ def _block(count: int) -> int:
 
 def block_products(maps: np.ndarray) -> np.ndarray:
     """(B, L, m, m) products within blocks of L ~ sqrt(N) steps: [b, i] = S_(bL+i) ... S_(bL), batched over the
-    blocks (L - 1 products of B matrices instead of N single products)."""
+    blocks (L - 1 products of B matrices instead of N single products), in place of ``maps`` (its memory, reshaped)."""
     count, size = maps.shape[0], maps.shape[1]
     length = _block(count)
-    blocks = maps.reshape(count // length, length, size, size)
-    inner = np.empty_like(blocks)
-    inner[:, 0] = blocks[:, 0]
+    inner = maps.reshape(count // length, length, size, size)
     for i in range(1, length):
-        np.matmul(blocks[:, i], inner[:, i - 1], out=inner[:, i])
+        np.matmul(inner[:, i], inner[:, i - 1], out=inner[:, i])
     return inner
 
 
 def period_map(inner: np.ndarray) -> np.ndarray:
-    """S_(N-1) ... S_0 from :func:`block_products`."""
-    out = inner[0, -1]
-    for block in inner[1:, -1]:
-        out = block @ out
-    return out
+    """S_(N-1) ... S_0 from :func:`block_products`: the block products multiplied pairwise, level by level."""
+    ends = inner[:, -1]
+    while ends.shape[0] > 1:
+        odd = ends[-1:] if ends.shape[0] % 2 else ends[:0]
+        ends = np.concatenate([ends[1::2] @ ends[0:-1:2], odd])
+    return ends[0]
 
 
 def along(inner: np.ndarray, y0: np.ndarray) -> np.ndarray:
-    """(N + 1,) + y0.shape: y_0 = y0 and y_k = S_(k-1) ... S_0 y0, from :func:`block_products` (one batched product
-    per block)."""
-    count, length = inner.shape[0] * inner.shape[1], inner.shape[1]
-    out = np.empty((count + 1,) + y0.shape)
+    """(N + 1,) + y0.shape: y_0 = y0 and y_k = S_(k-1) ... S_0 y0, from :func:`block_products`: the states at the
+    block starts one after the other, then every state in one batched product."""
+    blocks, length, size = inner.shape[:3]
+    starts = np.empty((blocks,) + y0.shape)
+    starts[0] = y0
+    for b in range(1, blocks):
+        starts[b] = inner[b - 1, -1] @ starts[b - 1]
+    out = np.empty((blocks * length + 1,) + y0.shape)
     out[0] = y0
-    for b in range(inner.shape[0]):
-        out[1 + b * length:1 + (b + 1) * length] = inner[b] @ out[b * length]
+    columns = starts[:, :, None] if y0.ndim == 1 else starts
+    out[1:] = np.matmul(inner.reshape(blocks, length * size, size), columns).reshape((blocks * length,) + y0.shape)
     return out

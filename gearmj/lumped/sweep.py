@@ -178,12 +178,12 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
         table, multipliers, messages = _hbm(train, axis, dof, values, orders, progress)
         return SweepResult(axis, values, table, multipliers, summarise_warnings(axis, values, messages), method=method)
     build = train_builder(train, axis, dof)
-    frequencies, scaled = None, None
+    frequencies, scaled, basis = None, None, None
     if speed_invariant(train, axis) and len(values) > 1:  # computed once for the sweep (the systems share them)
         first = build(values[0])
-        frequencies = natural_frequencies(first)
+        frequencies, basis = natural_frequencies(first), reduction(first)
         build = scaled_train(first, values[0])
-        if method == "shooting" and dense(first, reduction(first)):
+        if method == "shooting" and dense(first, basis):
             scaled = scaled_periodic(first, values[0])
     from tqdm import tqdm
 
@@ -192,7 +192,7 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
     for value in tqdm(values, disable=not progress, desc=f"{method} sweep", unit="pt"):
         result = run_lumped(train, dof, method, cycles, steps_per_cycle, orders, system=build(value),
                             frequencies=frequencies, periodic=None if scaled is None else scaled(value),
-                            order_spectrum=False)
+                            basis=None if scaled is None else basis, order_spectrum=False)
         for mesh, spectra in result.mesh_complex_harmonics().items():
             for name, harmonic in spectra.items():
                 rows.setdefault(mesh, {}).setdefault(name, []).append(harmonic)
