@@ -4,8 +4,10 @@ Everything inside gearmj is SI (m, kg, s, N, rad, K) after parsing. A quantity s
 restricted grammar before pint sees it (:func:`split_quantity`): one decimal number, then a unit
 expression of unit names joined by ``*``, ``/`` or spaces, each with an optional small integer power
 (``lbf*s^2/in``, ``N m``, ``1/min``). No arithmetic on numbers and no unbounded power reaches pint, so
-``"9**9**9 N*m"`` is refused instead of evaluated. The pint registry is built on first use: a model
-file of bare SI numbers never builds it.
+``"9**9**9 N*m"`` is refused instead of evaluated. The common unit names of model files (:data:`FAST_UNITS`:
+m, mm, in, kg, lbf, N, psi, rpm, deg, ...) and a lone degC or degF convert without pint, by the factors of pint's
+definitions (tested equal to pint); any other name goes to pint, whose registry is built on first use (importing
+pint and building it costs ~0.4 s, most of a warm ``gearmj run``).
 
 A rotational speed given in a unit without an angle (``"3000 1/min"``, ``"50 Hz"``) is a rotational
 frequency: revolutions per unit time, as ``min^-1`` is used on motor and gearbox nameplates.
@@ -83,6 +85,64 @@ def split_quantity(text: str, field: str, expected: str) -> tuple[float, str]:
     return magnitude, pint_unit
 
 
+def _si(factor: float, m: int = 0, kg: int = 0, s: int = 0, k: int = 0, rad: int = 0) -> tuple[float, tuple]:
+    return factor, (m, kg, s, k, rad)
+
+
+_INCH, _POUND, _LBF = 0.0254, 0.45359237, 0.45359237 * 9.80665
+#: unit name -> (factor to SI, exponents of m, kg, s, K, rad), by pint's definitions (inch 2.54 cm, pound
+#: 0.45359237 kg, lbf = pound * g_0 with g_0 = 9.80665 m/s^2, psi = lbf/in^2, revolution = 2 pi rad)
+FAST_UNITS: dict[str, tuple[float, tuple]] = {
+    "m": _si(1.0, m=1), "mm": _si(1e-3, m=1), "cm": _si(1e-2, m=1), "um": _si(1e-6, m=1), "µm": _si(1e-6, m=1),
+    "in": _si(_INCH, m=1), "inch": _si(_INCH, m=1), "ft": _si(12 * _INCH, m=1),
+    "kg": _si(1.0, kg=1), "g": _si(1e-3, kg=1), "lb": _si(_POUND, kg=1),
+    "s": _si(1.0, s=1), "ms": _si(1e-3, s=1), "us": _si(1e-6, s=1), "min": _si(60.0, s=1), "Hz": _si(1.0, s=-1),
+    "N": _si(1.0, m=1, kg=1, s=-2), "kN": _si(1e3, m=1, kg=1, s=-2), "lbf": _si(_LBF, m=1, kg=1, s=-2),
+    "Pa": _si(1.0, m=-1, kg=1, s=-2), "MPa": _si(1e6, m=-1, kg=1, s=-2), "GPa": _si(1e9, m=-1, kg=1, s=-2),
+    "psi": _si(_LBF / _INCH**2, m=-1, kg=1, s=-2), "cSt": _si(1e-6, m=2, s=-1), "K": _si(1.0, k=1),
+    "rad": _si(1.0, rad=1), "deg": _si(math.pi / 180, rad=1), "rev": _si(2 * math.pi, rad=1),
+    "rpm": _si(2 * math.pi / 60, s=-1, rad=1),
+}
+#: offset temperatures, read alone: name -> (scale, offset) to kelvin (pint: degF = 5/9 K, offset 233.15 + 200/9)
+OFFSET_UNITS = {"degC": (1.0, 273.15), "degF": (5 / 9, 233.15 + 200 / 9)}
+
+
+@lru_cache(maxsize=None)
+def fast_units(unit: str) -> tuple[float, tuple] | None:
+    """(factor to SI, exponents of m, kg, s, K, rad) of a unit expression in pint syntax (``lbf*s**2/in``, ``1/min``)
+    of :data:`FAST_UNITS` names, read left to right; None when a name is not among them."""
+    factor, exponents, sign = 1.0, (0, 0, 0, 0, 0), 1
+    if not unit:
+        return factor, exponents
+    for k, token in enumerate(re.split(r"\s*([*/])\s*", unit.replace("**", "^"))):
+        if k % 2:
+            sign = 1 if token == "*" else -1
+            continue
+        name, _, power = token.partition("^")
+        if k == 0 and name == "1" and not power:
+            continue
+        if name not in FAST_UNITS:
+            return None
+        scale, dims = FAST_UNITS[name]
+        p = sign * int(power or 1)
+        factor *= scale**p
+        exponents = tuple(e + p * d for e, d in zip(exponents, dims))
+    return factor, exponents
+
+
+def _fast_to_si(magnitude: float, unit: str, dimension: str) -> float | None:
+    """The SI value by :data:`FAST_UNITS` / :data:`OFFSET_UNITS`, or None (pint decides, and words any error).
+    Angles are dimensionless, as in pint; a speed without an angle is revolutions per unit time."""
+    if unit in OFFSET_UNITS:
+        scale, offset = OFFSET_UNITS[unit]
+        return magnitude * scale + offset if dimension == "temperature" else None
+    read, target = fast_units(unit), fast_units(DIMENSIONS[dimension][0])
+    if read is None or read[1][:4] != target[1][:4]:
+        return None
+    factor = read[0] * (2.0 * math.pi if dimension == "speed" and read[1][4] == 0 else 1.0)
+    return magnitude * factor
+
+
 @lru_cache(maxsize=1)
 def registry():
     """The pint unit registry (built on first use: importing pint and its definitions costs ~0.2 s)."""
@@ -134,6 +194,9 @@ def _string_to_si(text: str, dimension: str, field: str, expected: str) -> float
             return magnitude
         raise ModelError(f"{field} = {text!r} is a string without a unit; expected {expected} "
                          "(or a bare number, which is read as SI).")
+    fast = _fast_to_si(magnitude, unit, dimension)
+    if fast is not None:
+        return fast
     import pint
 
     ureg = registry()

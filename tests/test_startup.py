@@ -2,7 +2,8 @@
 
 Measured timings are in tests/benchmarks/bench_startup.py (never asserted here). These checks run the CLI in a
 fresh interpreter and look at ``sys.modules`` afterwards: a pair's ``run`` (shooting by the numpy step maps),
-``info``, ``stiffness`` and ``friction`` must not import numba, scipy.linalg, matplotlib or mujoco.
+``info``, ``stiffness`` and ``friction`` must not import numba, scipy.linalg, matplotlib, mujoco or pint (the
+bundled models' units take the fast path of gearmj.units).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import pytest
 
 from conftest import ROOT
 
-HEAVY = ("numba", "scipy.linalg", "matplotlib", "mujoco", "gearmj.lumped.kernel", "gearmj.system.compiled")
+HEAVY = ("numba", "scipy.linalg", "matplotlib", "mujoco", "pint", "gearmj.lumped.kernel", "gearmj.system.compiled")
 
 PROBE = """
 import contextlib, io, json, sys
@@ -33,7 +34,7 @@ def loaded_after(*argv: str) -> dict:
 
 
 @pytest.mark.parametrize("command", ["run", "info", "stiffness", "friction"])
-def test_pair_commands_import_no_compiler_plotting_or_mujoco(command):
+def test_pair_commands_import_no_compiler_plotting_mujoco_or_pint(command):
     probe = loaded_after(command, str(ROOT / "models" / "nasa_art_spur.toml"))
     assert probe["status"] == 0
     assert probe["loaded"] == []
