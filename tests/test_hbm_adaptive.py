@@ -162,20 +162,35 @@ def test_structured_solver_equals_the_dense_hill_matrix():
     assert np.abs(structured - dense).max() < 1e-12 * np.abs(dense).max()
 
 
-def test_auto_choice_picks_hbm_for_the_fast_6dof_pair_and_shooting_for_the_slow_sdof():
-    """Two contrasting sweeps (docs/benchmarks-hbm.md measures both: 7x and 0.1x for HBM)."""
+@pytest.mark.parametrize(("model_name", "overrides", "rpm", "dof", "method"), [
+    ("nasa_spur_tip_relief", ["solver.steps_per_cycle=2048"], np.linspace(8000, 16000, 50), 6, "hbm"),  # 1.8x
+    ("nasa_spur_tip_relief", [], np.linspace(4000, 16000, 7), 6, "shooting"),                          # 2.0x
+    ("nasa_art_spur", [], np.linspace(500, 12000, 200), 6, "shooting"),                                # 3.8x
+    ("nasa_art_spur", ['stiffness.method="rectangular"'], np.linspace(100, 400, 4), 1, "shooting"),    # no N
+])
+def test_auto_choice_matches_the_faster_method_measured(model_name, overrides, rpm, dof, method):
+    """The cost model's choice (by prediction; no time is measured here) on cases of the table in
+    docs/benchmarks-hbm.md, where the library sweeps were timed: Example II-B (mu 0.04) at high speed with 2048
+    steps per cycle (HBM 1.8x faster), at the model's 512 steps (shooting 2.0x), Example I 6-DOF over 500-12000
+    rpm (shooting 3.8x) and the slow SDOF sweep (HBM needs more than its 256 terms)."""
+    model = load_model(model_path(model_name), ["friction.model=coulomb", "friction.mu=0.04"] * (
+        model_name == "nasa_spur_tip_relief") + overrides)
+    choice = choose_sweep_method(model, "speed", rpm * np.pi / 30, 3 if dof == 1 else ORDERS, dof)
+    assert choice.method == method, choice.reason
+    assert (choice.hbm_seconds < choice.shooting_seconds) == (method == "hbm")
+    if not np.isfinite(choice.hbm_seconds):
+        assert "harmonic balance would need more than" in choice.reason and "shooting with" in choice.reason
+
+
+def test_auto_choice_predicts_the_terms_the_sweep_takes():
+    """Consistency: the terms the choice predicts at its sampled values are within one rung of those the adaptive
+    sweep takes there."""
     model, build = example_ii_b()
     fast = np.linspace(4000, 16000, 7) * np.pi / 30
     choice = choose_sweep_method(model, "speed", fast, ORDERS, 6)
-    assert choice.method == "hbm" and choice.hbm_seconds < choice.shooting_seconds
-    adaptive = AdaptiveBalance(build(fast[0]), ORDERS)
+    rungs = AdaptiveBalance(build(fast[0]), ORDERS).rungs
     actual = harmonic_sweep(build, fast[[0, 3, 6]], ORDERS).terms          # the values the choice sampled
-    rungs = adaptive.rungs
     assert all(abs(rungs.index(p) - rungs.index(a)) <= 1 for p, a in zip(np.array(choice.terms)[[0, 2, 4]], actual))
-    slow_model = load_model(model_path("nasa_art_spur"), ['stiffness.method="rectangular"'])
-    slow = np.linspace(100, 400, 4) * np.pi / 30
-    choice = choose_sweep_method(slow_model, "speed", slow, 3, 1)
-    assert choice.method == "shooting" and "harmonic balance" in choice.reason and "shooting with" in choice.reason
 
 
 def test_sweep_command_defaults_to_auto_and_reports_the_choice(capsys):
@@ -183,5 +198,6 @@ def test_sweep_command_defaults_to_auto_and_reports_the_choice(capsys):
     assert main(["sweep", str(model_path("nasa_spur_tip_relief")), "--speed", "8000:12000:3 rpm", "--harmonics",
                  "3", "--json"]) == 0
     payload = json.loads(capsys.readouterr().out)
-    assert payload["method"] == "hbm" and "harmonic balance" in payload["method_reason"]
+    reason = payload["method_reason"]
+    assert reason.startswith(f"{payload['method']}: ") and "harmonic balance" in reason and "shooting with" in reason
     assert np.array(payload["harmonics"]["dte_m"]).shape == (3, 3)

@@ -1,41 +1,43 @@
 """Shooting or harmonic balance: the cheaper method for a sweep at the requested tolerance (``--method auto``).
 
-Both methods give the same periodic steady state of the same interpolated system; their costs scale
-differently:
+Both methods give the same periodic steady state of the same interpolated system; the choice predicts what
+each costs per value in the library sweep (:func:`gearmj.lumped.sweep.sweep`, every check included):
 
-* **shooting** integrates one mesh period with RK4 (``gearmj.lumped.shooting``): the cost is the steps per
-  cycle (``solver.steps_per_cycle`` rounded up to multiples of the P samples) times the columns integrated
-  (2n + 1 for the monodromy matrix and the particular solution, fewer with the downstream reduction) times
-  the state size, plus the fixed work of one run (modes, pair loads, spectra). It does not depend on how
-  many Fourier terms the response has, so it wins at low speed, where the mesh period spans many natural
-  periods, and for few coordinates.
+* **shooting** multiplies the RK4 step maps of one mesh period (``gearmj.lumped.stepmap``: S steps of
+  (2n + 1)^2 maps, products of order S (2n + 1)^3) and evaluates the outputs and pair loads at every step. A
+  sweep whose systems differ only in speed (:func:`gearmj.lumped.sweep.speed_invariant`) shares the step maps'
+  terms, the natural frequencies and the system; any other sweep rebuilds them at every value (the terms,
+  order S (2n + 1)^3, and P frozen-time eigenvalue problems, P n^3). The cost does not depend on how many
+  Fourier terms the response has, so shooting wins at low speed and at the default steps per cycle.
 * **HBM** (``gearmj.hbm.adaptive``) costs a real LU of size 2r(N + 1) (r mesh rows, N terms for the
-  tolerance) plus the assembly, of order N^2 n r, and its checks. N is predicted by the a priori
-  truncation estimate (``gearmj.hbm.truncation``) at a few values of the sweep: it grows as the mesh
-  frequency falls below the natural frequencies and as the coefficients lose smoothness.
+  tolerance) plus the assembly, of order N^2 n r, and the pair-load check; N is predicted by the a priori
+  truncation estimate (``gearmj.hbm.truncation``) at a few values of the sweep. HBM solves the orbit whether or
+  not it is stable, so every value also gets a Floquet check (:func:`gearmj.hbm.stability.orbit_stability`): a
+  monodromy matrix with omega_max h <= 1 (S' = max(2, ceil(omega_max T / P)) P steps) and two highest-frequency
+  computations (2 P n^3). Above a few thousand rpm that check costs more than the balance.
 
-The per-operation times below were fitted to this project's measurements on its 2-core development machine
-(``tests/benchmarks/bench_hbm.py`` prints predicted against measured times); only the ratio of the two
-predictions decides, so a faster or slower machine moves both alike.
+Each prediction is a sum of features times seconds per unit (:data:`SHOOTING_COST`, :data:`HBM_COST`), fitted by
+``python tests/benchmarks/bench_hbm.py --choice --fit`` to the library sweeps of eleven contrasting cases on this
+project's 2-core machine (docs/benchmarks-hbm.md: predicted against measured, both methods); only the ratio of the
+two predictions decides, so a faster or slower machine moves both alike.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from gearmj.blas import single_blas_thread
 from gearmj.hbm.adaptive import AdaptiveBalance, BalanceOptions
 
-#: HBM per value, s: fixed + per table position (pair-load check), per assembly entry (N + 1)^2 (n + 4) / 5, per
-#: flop of the real LUs (2 r (N + 1) unknowns); times the extra work of the adaptive walk (prediction, rungs)
-HBM_VALUE, HBM_POSITION, HBM_ENTRY, HBM_FLOP, HBM_WALK = 3e-5, 4.5e-7, 1.1e-7, 6e-11, 1.2
-#: shooting per run of ``gearmj.lumped.run_lumped``, s: fixed, per output spectrum, per frozen-time eigenvalue
-#: problem entry (P n^3); per RK4 step: fixed (outputs, pair loads), per integrated run, per column-state entry
-SHOOTING_RUN, SHOOTING_OUTPUT, SHOOTING_FROZEN = 1.5e-4, 5e-5, 6e-8
-SHOOTING_STEP, SHOOTING_STEP_RUN, SHOOTING_ENTRY = 5.5e-7, 2e-7, 5.5e-9
+#: seconds per unit of each feature of :func:`shooting_features` / :func:`hbm_features` (fitted, module docstring)
+SHOOTING_COST = {"value": 1.8e-3, "step": 4.3e-8, "product": 1.9e-9, "rebuild": 0.0, "frozen": 0.0, "terms": 2.6e-8,
+                 "setup": 3.1e-2}
+HBM_COST = {"value": 0.0, "position": 0.0, "entry": 3.8e-7, "flop": 5.7e-11, "check": 0.0, "frozen": 2.9e-8,
+            "product": 5.4e-10, "terms": 2.7e-8, "rebuild": 0.0, "setup": 9.9e-2}
 #: values of a sweep at which the number of terms is predicted
 SAMPLES = 5
 
@@ -49,52 +51,72 @@ class MethodChoice:
     hbm_seconds: float          # inf where HBM is predicted not to reach the tolerance within max_terms
     shooting_seconds: float
     terms: tuple[int, ...]      # predicted HBM terms at the sampled values
+    features: dict = field(default_factory=dict, repr=False)  # method -> mean features per value (None: no HBM)
 
 
-def hbm_seconds(terms: int, size: int, rank: int, positions: int) -> float:
-    """Predicted time of one value of an adaptive HBM sweep with ``terms`` = N (n = ``size``, r = ``rank``,
-    P = ``positions`` for the pair-load check), s."""
-    flops = 2.0 / 3.0 * (2 * rank * (terms + 1)) ** 3 * (1.0 + 1.0 / 8.0 + 1.0 / 8.0)   # fine, coarse, 2T signs
-    return HBM_WALK * (HBM_VALUE + HBM_POSITION * positions + HBM_ENTRY * (terms + 1) ** 2 * (size + 4) / 5
-                       + HBM_FLOP * flops)
+def shooting_features(system, steps: int, shared: bool, count: int) -> dict[str, float]:
+    """Per value of a shooting sweep of ``count`` values of ``system`` with ``steps`` RK4 steps per period
+    (``shared``: the values differ only in speed): a value's fixed work, steps, step-map products S (2n + 1)^3 and,
+    when nothing is shared, the rebuild, the P frozen-time eigenvalue problems and the maps' terms; the sweep's
+    setup over its values."""
+    n, m = system.size, 2 * system.size + 1
+    return {"value": 1.0, "step": float(steps), "product": float(steps * m**3),
+            "rebuild": 0.0 if shared else 1.0, "frozen": 0.0 if shared else float(system.samples * n**3),
+            "terms": 0.0 if shared else float(steps * m**3), "setup": 1.0 / count}
 
 
-def shooting_seconds(system, steps: int) -> float:
-    """Predicted time of one shooting run of ``system`` (``gearmj.lumped.run_lumped``) with ``steps`` RK4 steps
-    per cycle, s."""
-    from gearmj.lumped.shooting import downstream_coordinates
+def check_steps(system, highest_hz: float) -> int:
+    """RK4 steps per period of the Floquet check of an HBM orbit (omega_max h <= 1, a multiple of P, at least 2P)."""
+    return max(2, math.ceil(2.0 * math.pi * highest_hz * system.period / system.samples)) * system.samples
 
-    n = system.size
-    downstream = int(downstream_coordinates(system).sum())
-    if 0 < downstream < n:
-        up = n - downstream
-        runs = [(2 * up + 1, up), (1, n), (2 * downstream, downstream)]   # (columns, coordinates)
-    else:
-        runs = [(2 * n + 1, n)]
-    entries = sum(columns * m * m for columns, m in runs)
-    spectra = len(system.outputs) + (2 * system.mesh.pairs if system.mesh is not None else 0)
-    fixed = SHOOTING_RUN + SHOOTING_OUTPUT * spectra + SHOOTING_FROZEN * system.samples * n ** 3
-    return fixed + steps * (SHOOTING_STEP + SHOOTING_STEP_RUN * len(runs) + SHOOTING_ENTRY * entries)
+
+def hbm_features(system, terms: int, rank: int, highest_hz: float, shared: bool, count: int) -> dict[str, float]:
+    """Per value of an HBM sweep of ``count`` values with N = ``terms`` (r = ``rank`` mesh rows): the balance (a
+    value's fixed work, the pair-load check at P positions, the assembly (N + 1)^2 (n + 4) / 5 and the flops of the
+    real LUs of 2 r (N + 1) unknowns: fine, coarse and the 2T signs), the Floquet check (its fixed work, 2 P n^3,
+    the products of S' steps, their terms when the values share nothing or S' changes with the speed) and, when
+    nothing is shared, the rebuild; the sweep's setup over its values."""
+    n, m = system.size, 2 * system.size + 1
+    flops = 2.0 / 3.0 * (2 * rank * (terms + 1)) ** 3 * (1.0 + 1.0 / 8.0 + 1.0 / 8.0)
+    steps = check_steps(system, highest_hz)
+    fresh = not shared or steps > 2 * system.samples
+    return {"value": 1.0, "position": float(system.mesh.positions if system.mesh is not None else 0),
+            "entry": (terms + 1) ** 2 * (n + 4) / 5.0, "flop": flops, "check": 1.0,
+            "frozen": 2.0 * system.samples * n**3, "product": float(steps * m**3),
+            "terms": float(steps * m**3) if fresh else 0.0, "rebuild": 0.0 if shared else 1.0, "setup": 1.0 / count}
+
+
+def predicted(features: dict[str, float], cost: dict[str, float]) -> float:
+    """Seconds: the features times their costs."""
+    return sum(cost[name] * value for name, value in features.items())
 
 
 @single_blas_thread
-def choose_method(systems: Sequence, orders: int, steps: Sequence[int],
+def choose_method(systems: Sequence, orders: int, steps: Sequence[int], shared: bool = True, count: int | None = None,
                   options: BalanceOptions = BalanceOptions()) -> MethodChoice:
-    """The cheaper of shooting and HBM over ``systems`` (samples of a sweep), reporting ``orders`` orders.
+    """The cheaper of shooting and HBM over ``systems`` (samples of a sweep of ``count`` values, default their
+    number), reporting ``orders`` orders.
 
     ``steps`` are the RK4 steps per cycle shooting would use for each system; HBM's terms are predicted
-    for ``options.tolerance``. The costs are averages per value.
+    for ``options.tolerance``; ``shared``: the sweep's values differ only in speed. The costs are averages per value.
     """
-    terms, hbm, shooting = [], [], []
-    for system, count in zip(systems, steps):
+    from gearmj.lumped.modal import highest_natural_frequency
+
+    count = len(systems) if count is None else count
+    terms, features = [], {"hbm": [], "shooting": []}
+    highest = highest_natural_frequency(systems[0]) if shared else None
+    for system, steps_per_cycle in zip(systems, steps):
         adaptive = AdaptiveBalance(system, orders, options)
         rung = int(adaptive.predicted_rungs(2.0 * np.pi / system.period)[0])
-        predicted = adaptive.rungs[rung]
-        terms.append(predicted)
-        positions = system.mesh.positions if system.mesh is not None else 0
-        hbm.append(np.inf if rung < 0 else hbm_seconds(predicted, system.size, adaptive.coupling.rank, positions))
-        shooting.append(shooting_seconds(system, count))
-    hbm_cost, shooting_cost = float(np.mean(hbm)), float(np.mean(shooting))
+        terms.append(adaptive.rungs[rung])
+        highest_hz = highest if shared else highest_natural_frequency(system)
+        features["hbm"].append(None if rung < 0 else hbm_features(system, terms[-1], adaptive.coupling.rank,
+                                                                  highest_hz, shared, count))
+        features["shooting"].append(shooting_features(system, steps_per_cycle, shared, count))
+    mean = {method: None if None in rows else {name: float(np.mean([row[name] for row in rows])) for name in rows[0]}
+            for method, rows in features.items()}
+    hbm_cost = np.inf if mean["hbm"] is None else predicted(mean["hbm"], HBM_COST)
+    shooting_cost = predicted(mean["shooting"], SHOOTING_COST)
     method = "hbm" if hbm_cost < shooting_cost else "shooting"
     span = f"{min(terms)}" if min(terms) == max(terms) else f"{min(terms)}-{max(terms)}"
     hbm_text = (f"harmonic balance with N = {span} terms for tolerance {options.tolerance:.0e} predicted "
@@ -104,7 +126,7 @@ def choose_method(systems: Sequence, orders: int, steps: Sequence[int],
     shooting_text = (f"shooting with {min(steps)}-{max(steps)} RK4 steps per mesh cycle {1e3 * shooting_cost:.2g} "
                      "ms per value" if min(steps) != max(steps) else
                      f"shooting with {steps[0]} RK4 steps per mesh cycle {1e3 * shooting_cost:.2g} ms per value")
-    return MethodChoice(method, f"{method}: {hbm_text}; {shooting_text}", hbm_cost, shooting_cost, tuple(terms))
+    return MethodChoice(method, f"{method}: {hbm_text}; {shooting_text}", hbm_cost, shooting_cost, tuple(terms), mean)
 
 
 def sample_values(values: Sequence[float], count: int = SAMPLES) -> np.ndarray:
@@ -123,7 +145,7 @@ def choose_sweep_method(model, axis: str, values: Sequence[float], harmonics: in
     """
     from gearmj.lumped.assembly import as_train
     from gearmj.lumped.integrate import step_size
-    from gearmj.lumped.sweep import system_builder
+    from gearmj.lumped.sweep import speed_invariant, system_builder
 
     from gearmj.system.errors import has_errors
 
@@ -139,4 +161,4 @@ def choose_sweep_method(model, axis: str, values: Sequence[float], harmonics: in
     systems = [build(value) for value in sample_values(values)]
     steps = [step_size(s, train.solver.steps_per_cycle, train.solver.timestep)[0] for s in systems]
     orders = train.solver.harmonics if harmonics is None else harmonics
-    return choose_method(systems, orders, steps, options)
+    return choose_method(systems, orders, steps, speed_invariant(train, axis), len(values), options)

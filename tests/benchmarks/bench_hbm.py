@@ -22,6 +22,7 @@ range printed; BLAS on one thread (small matrices, shared machine). Also the use
 shooting at the model's steps), and the auto choice on this sweep and on a contrasting slow SDOF sweep.
 
     python tests/benchmarks/bench_hbm.py [--speeds 200] [--every 5] [--rounds 3]
+    python tests/benchmarks/bench_hbm.py --choice [--fit] [--rounds 3]   # the --method auto table (and its fit)
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from timing import interleaved  # noqa: E402  (sibling module of the benchmark scripts)
 
+from gearmj.analysis.quantities import is_pair_load  # noqa: E402
 from gearmj.hbm import BalanceOptions, harmonic_sweep  # noqa: E402
 from gearmj.hbm.choice import choose_sweep_method  # noqa: E402
 from gearmj.lumped.integrate import propagate  # noqa: E402
@@ -283,12 +285,96 @@ def contrasting(rounds: int) -> None:
     print(f"shooting / hbm: {np.median(ratio):.2f}x; auto chose {choice.method}: {choice.reason}")
 
 
+RPM, LBF_IN = np.pi / 30, 0.1129848290276167
+MU = ["friction.model=coulomb", "friction.mu=0.04"]
+#: (case, model, overrides, axis, values, dof) of the auto-choice table: library sweeps, every check
+CHOICE_CASES = [
+    ("I 6-DOF, 200 speeds 500-12000 rpm", "nasa_art_spur", [], "speed", np.linspace(500, 12000, 200) * RPM, 6),
+    ("I 6-DOF, 3 speeds 1000-3000 rpm", "nasa_art_spur", [], "speed", np.array([1e3, 2e3, 3e3]) * RPM, 6),
+    ("I 6-DOF, 50 speeds 6000-12000 rpm", "nasa_art_spur", [], "speed", np.linspace(6000, 12000, 50) * RPM, 6),
+    ("I 6-DOF, 20 speeds 100-400 rpm, 2048 steps", "nasa_art_spur", ["solver.steps_per_cycle=2048"], "speed",
+     np.linspace(100, 400, 20) * RPM, 6),
+    ("I SDOF rectangular, 20 speeds 100-400 rpm, 2048 steps", "nasa_art_spur",
+     ['stiffness.method="rectangular"', "solver.steps_per_cycle=2048"], "speed", np.linspace(100, 400, 20) * RPM, 1),
+    ("I 6-DOF, 10 torques 200-1000 lbf in", "nasa_art_spur", [], "torque", np.linspace(200, 1000, 10) * LBF_IN, 6),
+    ("II-B 6-DOF Benedict-Kelley, 20 speeds 1000-16000 rpm", "nasa_spur_tip_relief", [], "speed",
+     np.linspace(1000, 16000, 20) * RPM, 6),
+    ("II-B 6-DOF mu 0.04, 200 speeds 500-16000 rpm", "nasa_spur_tip_relief", MU, "speed",
+     np.linspace(500, 16000, 200) * RPM, 6),
+    ("II-B 6-DOF mu 0.04, 7 speeds 4000-16000 rpm", "nasa_spur_tip_relief", MU, "speed",
+     np.linspace(4000, 16000, 7) * RPM, 6),
+    ("II-B 6-DOF mu 0.04, 50 speeds 8000-16000 rpm, 2048 steps", "nasa_spur_tip_relief",
+     MU + ["solver.steps_per_cycle=2048"], "speed", np.linspace(8000, 16000, 50) * RPM, 6),
+    ("II-B 6-DOF mu 0.04, 50 speeds 8000-16000 rpm, 8192 steps", "nasa_spur_tip_relief",
+     MU + ["solver.steps_per_cycle=8192"], "speed", np.linspace(8000, 16000, 50) * RPM, 6),
+    ("helical 12-DOF, 20 speeds 1000-6000 rpm", "nasa_art_helical", [], "speed", np.linspace(1000, 6000, 20) * RPM, 12),
+]
+
+
+def amplitude_error(result, reference) -> float:
+    """Largest error of the amplitudes of orders 1..5 of every output, relative to the output's largest (not the
+    pair loads: their contact steps alias into orders 1..5 differently at each sampling)."""
+    return max(float(np.abs(result.harmonics[k][:, :ORDERS] - r[:, :ORDERS]).max() / np.abs(r[:, :ORDERS]).max())
+               for k, r in reference.harmonics.items() if k in result.harmonics and not is_pair_load(k))
+
+
+def choice_table(rounds: int, fit: bool) -> None:
+    """Predicted (gearmj.hbm.choice) against measured per-value cost of the library sweep by HBM and by shooting
+    (interleaved rounds, median) on :data:`CHOICE_CASES`, both errors against shooting at 4x the steps (at most
+    16384); ``fit``: the nonnegative least-squares fit of the costs per feature (relative residuals)."""
+    import dataclasses
+
+    from gearmj.hbm import choice as costs
+
+    print(f"load before: {load()}")
+    print(f"{'case':58s} {'hbm pred':>9} {'meas':>7} {'err':>8} {'shoot pred':>10} {'meas':>7} {'err':>8}  choice")
+    rows, wins = [], 0
+    for label, name, overrides, axis, values, dof in CHOICE_CASES:
+        model = load_model(ROOT / "models" / f"{name}.toml", overrides)
+        fine = dataclasses.replace(model, solver=dataclasses.replace(
+            model.solver, steps_per_cycle=min(16384, 4 * model.solver.steps_per_cycle)))
+        reference = sweep(fine, axis, values, "shooting", ORDERS, dof)
+        results = {}
+
+        def run(method):
+            results[method] = sweep(model, axis, values, method, ORDERS, dof)
+
+        times = interleaved({method: lambda method=method: run(method) for method in ("hbm", "shooting")}, rounds)
+        measured = {method: float(np.median(t)) / len(values) for method, t in times.items()}
+        choice = choose_sweep_method(model, axis, values, ORDERS, dof)
+        faster = min(measured, key=measured.get)
+        wins += choice.method == faster
+        errors = {method: amplitude_error(results[method], reference) for method in results}
+        print(f"{label:58s} {1e3 * choice.hbm_seconds:9.2f} {1e3 * measured['hbm']:7.2f} {errors['hbm']:8.1e} "
+              f"{1e3 * choice.shooting_seconds:10.2f} {1e3 * measured['shooting']:7.2f} {errors['shooting']:8.1e}  "
+              f"{choice.method} ({'right' if choice.method == faster else 'WRONG'}: {faster} "
+              f"{max(measured.values()) / min(measured.values()):.1f}x faster)", flush=True)
+        rows.append((choice.features, measured))
+    print(f"ms per value; the choice is right in {wins} of {len(CHOICE_CASES)} cases. load after: {load()}")
+    if fit:
+        from scipy.optimize import nnls
+
+        for method, cost in (("hbm", costs.HBM_COST), ("shooting", costs.SHOOTING_COST)):
+            used = [(f[method], m[method]) for f, m in rows if f.get(method) is not None]
+            names = list(cost)
+            a = np.array([[f[n] / seconds for n in names] for f, seconds in used])
+            solution, _ = nnls(a, np.ones(len(used)))
+            print(f"{method} fit: {{{', '.join(f'{n!r}: {v:.2g}' for n, v in zip(names, solution))}}}; relative "
+                  f"residuals {', '.join(f'{r:+.2f}' for r in a @ solution - 1)}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--speeds", type=int, default=200)
     parser.add_argument("--every", type=int, default=5, help="RK4 time integration on every k-th speed")
     parser.add_argument("--rounds", type=int, default=3)
-    main_run(parser.parse_args())
+    parser.add_argument("--choice", action="store_true", help="only the --method auto table: predicted vs measured")
+    parser.add_argument("--fit", action="store_true", help="with --choice: fit the cost per feature")
+    args = parser.parse_args()
+    if args.choice:
+        choice_table(args.rounds, args.fit)
+    else:
+        main_run(args)
 
 
 if __name__ == "__main__":
