@@ -4,10 +4,10 @@ Everything inside gearmj is SI (m, kg, s, N, rad, K) after parsing. A quantity s
 restricted grammar before pint sees it (:func:`split_quantity`): one decimal number, then a unit
 expression of unit names joined by ``*``, ``/`` or spaces, each with an optional small integer power
 (``lbf*s^2/in``, ``N m``, ``1/min``). No arithmetic on numbers and no unbounded power reaches pint, so
-``"9**9**9 N*m"`` is refused instead of evaluated. The common unit names of model files (:data:`FAST_UNITS`:
-m, mm, in, kg, lbf, N, psi, rpm, deg, ...) and a lone degC or degF convert without pint, by the factors of pint's
-definitions (tested equal to pint); any other name goes to pint, whose registry is built on first use (importing
-pint and building it costs ~0.4 s, most of a warm ``gearmj run``).
+``"9**9**9 N*m"`` is refused instead of evaluated. The common units of model files (:data:`FAST_UNITS`: in, mm,
+lbf*in, N*m, lbf/in, psi, rpm, deg, degF, ...) convert without pint, by pint's own factors recorded (the same
+numbers); any other unit goes to pint, whose registry is built on first use (importing pint and building the
+registry cost ~0.4 s, most of a warm ``gearmj run`` before this fast path).
 
 A rotational speed given in a unit without an angle (``"3000 1/min"``, ``"50 Hz"``) is a rotational
 frequency: revolutions per unit time, as ``min^-1`` is used on motor and gearbox nameplates.
@@ -85,62 +85,46 @@ def split_quantity(text: str, field: str, expected: str) -> tuple[float, str]:
     return magnitude, pint_unit
 
 
-def _si(factor: float, m: int = 0, kg: int = 0, s: int = 0, k: int = 0, rad: int = 0) -> tuple[float, tuple]:
-    return factor, (m, kg, s, k, rad)
-
-
-_INCH, _POUND, _LBF = 0.0254, 0.45359237, 0.45359237 * 9.80665
-#: unit name -> (factor to SI, exponents of m, kg, s, K, rad), by pint's definitions (inch 2.54 cm, pound
-#: 0.45359237 kg, lbf = pound * g_0 with g_0 = 9.80665 m/s^2, psi = lbf/in^2, revolution = 2 pi rad)
-FAST_UNITS: dict[str, tuple[float, tuple]] = {
-    "m": _si(1.0, m=1), "mm": _si(1e-3, m=1), "cm": _si(1e-2, m=1), "um": _si(1e-6, m=1), "µm": _si(1e-6, m=1),
-    "in": _si(_INCH, m=1), "inch": _si(_INCH, m=1), "ft": _si(12 * _INCH, m=1),
-    "kg": _si(1.0, kg=1), "g": _si(1e-3, kg=1), "lb": _si(_POUND, kg=1),
-    "s": _si(1.0, s=1), "ms": _si(1e-3, s=1), "us": _si(1e-6, s=1), "min": _si(60.0, s=1), "Hz": _si(1.0, s=-1),
-    "N": _si(1.0, m=1, kg=1, s=-2), "kN": _si(1e3, m=1, kg=1, s=-2), "lbf": _si(_LBF, m=1, kg=1, s=-2),
-    "Pa": _si(1.0, m=-1, kg=1, s=-2), "MPa": _si(1e6, m=-1, kg=1, s=-2), "GPa": _si(1e9, m=-1, kg=1, s=-2),
-    "psi": _si(_LBF / _INCH**2, m=-1, kg=1, s=-2), "cSt": _si(1e-6, m=2, s=-1), "K": _si(1.0, k=1),
-    "rad": _si(1.0, rad=1), "deg": _si(math.pi / 180, rad=1), "rev": _si(2 * math.pi, rad=1),
-    "rpm": _si(2 * math.pi / 60, s=-1, rad=1),
+#: unit expression (pint syntax, no spaces) -> (dimension, factor to the dimension's SI unit): pint's own conversion
+#: factors, recorded (tested equal to pint's bit for bit, so a model reads the same numbers with or without pint)
+FAST_UNITS: dict[str, tuple[str, float]] = {
+    "m": ("length", 1.0), "mm": ("length", 0.001), "cm": ("length", 0.01), "um": ("length", 1e-06),
+    "in": ("length", 0.0254), "ft": ("length", 0.30479999999999996),
+    "1/in": ("inverse_length", 39.37007874015748), "1/mm": ("inverse_length", 1000.0), "1/m": ("inverse_length", 1.0),
+    "rad": ("angle", 1.0), "deg": ("angle", 0.017453292519943295),
+    "kg": ("mass", 1.0), "g": ("mass", 0.001), "lb": ("mass", 0.4535923700000001),
+    "lbf*s**2/in": ("mass", 175.12683524647645),
+    "kg*m**2": ("inertia", 1.0), "kg*mm**2": ("inertia", 1e-06), "lbf*s**2*in": ("inertia", 0.11298482902761671),
+    "N*m": ("torque", 1.0), "N*mm": ("torque", 0.001), "lbf*in": ("torque", 0.11298482902761671),
+    "lbf*ft": ("torque", 1.3558179483314006),
+    "rad/s": ("speed", 1.0), "rpm": ("speed", 0.10471975511965977), "rev/min": ("speed", 0.10471975511965977),
+    "K": ("temperature", 1.0),
+    "N/m": ("stiffness", 1.0), "N/mm": ("stiffness", 1000.0), "N/um": ("stiffness", 1000000.0),
+    "lbf/in": ("stiffness", 175.12683524647645),
+    "Pa": ("pressure", 1.0), "MPa": ("pressure", 1000000.0), "GPa": ("pressure", 1000000000.0),
+    "N/mm**2": ("pressure", 1000000.0), "psi": ("pressure", 6894.7572931683635),
+    "kg/m**3": ("density", 1.0), "lbf*s**2/in**4": ("density", 10686895.178201323),
+    "m**2/s": ("kinematic_viscosity", 1.0), "mm**2/s": ("kinematic_viscosity", 1e-06),
+    "cSt": ("kinematic_viscosity", 1.0000000000000002e-06),
+    "Pa*s": ("dynamic_viscosity", 1.0), "mPa*s": ("dynamic_viscosity", 0.001), "cP": ("dynamic_viscosity", 0.001),
+    "1/Pa": ("inverse_pressure", 1.0), "1/GPa": ("inverse_pressure", 1e-09),
+    "s": ("time", 1.0), "ms": ("time", 0.001), "us": ("time", 1e-06), "m/s": ("velocity", 1.0),
+    "N*m/rad": ("torsional_stiffness", 1.0), "lbf*in/rad": ("torsional_stiffness", 0.11298482902761671),
+    "N*m*s/rad": ("rotational_damping", 1.0),
 }
-#: offset temperatures, read alone: name -> (scale, offset) to kelvin (pint: degF = 5/9 K, offset 233.15 + 200/9)
+#: offset temperatures: name -> (scale, offset) to kelvin as pint converts them (degF = 5/9 K, offset 233.15 + 200/9)
 OFFSET_UNITS = {"degC": (1.0, 273.15), "degF": (5 / 9, 233.15 + 200 / 9)}
 
 
-@lru_cache(maxsize=None)
-def fast_units(unit: str) -> tuple[float, tuple] | None:
-    """(factor to SI, exponents of m, kg, s, K, rad) of a unit expression in pint syntax (``lbf*s**2/in``, ``1/min``)
-    of :data:`FAST_UNITS` names, read left to right; None when a name is not among them."""
-    factor, exponents, sign = 1.0, (0, 0, 0, 0, 0), 1
-    if not unit:
-        return factor, exponents
-    for k, token in enumerate(re.split(r"\s*([*/])\s*", unit.replace("**", "^"))):
-        if k % 2:
-            sign = 1 if token == "*" else -1
-            continue
-        name, _, power = token.partition("^")
-        if k == 0 and name == "1" and not power:
-            continue
-        if name not in FAST_UNITS:
-            return None
-        scale, dims = FAST_UNITS[name]
-        p = sign * int(power or 1)
-        factor *= scale**p
-        exponents = tuple(e + p * d for e, d in zip(exponents, dims))
-    return factor, exponents
-
-
 def _fast_to_si(magnitude: float, unit: str, dimension: str) -> float | None:
-    """The SI value by :data:`FAST_UNITS` / :data:`OFFSET_UNITS`, or None (pint decides, and words any error).
-    Angles are dimensionless, as in pint; a speed without an angle is revolutions per unit time."""
-    if unit in OFFSET_UNITS:
-        scale, offset = OFFSET_UNITS[unit]
+    """The SI value of a :data:`FAST_UNITS` or :data:`OFFSET_UNITS` unit read as ``dimension``, or None (pint then
+    converts it, and words any error)."""
+    key = re.sub(r"\s*([*/])\s*", r"\1", unit)
+    if key in OFFSET_UNITS:
+        scale, offset = OFFSET_UNITS[key]
         return magnitude * scale + offset if dimension == "temperature" else None
-    read, target = fast_units(unit), fast_units(DIMENSIONS[dimension][0])
-    if read is None or read[1][:4] != target[1][:4]:
-        return None
-    factor = read[0] * (2.0 * math.pi if dimension == "speed" and read[1][4] == 0 else 1.0)
-    return magnitude * factor
+    known, factor = FAST_UNITS.get(key, (None, 0.0))
+    return magnitude * factor if known == dimension else None
 
 
 @lru_cache(maxsize=1)
