@@ -60,9 +60,10 @@ def run_lumped(model: GearPair | GearTrain, dof: int | None = None, method: str 
     ``cycles`` cycles of the first mesh from the static deflection of the time-averaged system and analyses the
     last half (whole common periods). A ready ``system`` skips the compilation, ready ``frequencies`` (of a system
     that differs from it only in speed) the modal analysis, a ready dense form ``periodic`` of ``system`` its
-    sampling and a ready ``basis`` (its :func:`gearmj.system.reduction`) the reduction (shooting); ``progress`` shows a tqdm bar for the time method. The JSON extras carry the time-averaged
-    natural frequencies (He 2.21, 4.18) and, with ``order_spectrum``, the shaft-order ``spectrum`` (a sweep keeps
-    only the mesh harmonics and leaves it out).
+    sampling and a ready ``basis`` (its :func:`gearmj.system.reduction`) the reduction (shooting); ``progress``
+    shows a tqdm bar for the time method. The JSON extras carry the time-averaged natural frequencies (He 2.21,
+    4.18) and, with ``order_spectrum``, the shaft-order ``spectrum`` (a sweep keeps only the mesh harmonics and
+    leaves it out).
     """
     train = as_train(model)
     solver = train.solver

@@ -135,7 +135,8 @@ def scaled_train(system: TrainSystem, speed: float) -> Callable[[float], TrainSy
 
     def mesh_at(mesh, factor: float):
         operating = dataclasses.replace(mesh.pair.operating, speed=mesh.pair.operating.speed * factor)
-        helical = None if mesh.helical is None else dataclasses.replace(mesh.helical, period=mesh.helical.period / factor)
+        helical = (None if mesh.helical is None else
+                   dataclasses.replace(mesh.helical, period=mesh.helical.period / factor))
         return dataclasses.replace(mesh, pair=dataclasses.replace(mesh.pair, operating=operating), helical=helical,
                                    period=mesh.period / factor, roll_speed=mesh.roll_speed * factor)
 
