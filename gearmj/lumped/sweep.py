@@ -28,6 +28,7 @@ from gearmj.model.schema import GearPair
 from gearmj.model.planetary import planetary_at
 from gearmj.model.train import GearTrain, mesh_pair_error, train_from_pair
 from gearmj.system import TrainSystem, compile_system, reduction
+from gearmj.system.errors import has_errors
 from gearmj.system.planetary import static_analysis as planetary_static
 
 #: swept axis -> (model table, field, unit dimension)
@@ -183,7 +184,8 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
     if speed_invariant(train, axis) and len(values) > 1:  # computed once for the sweep (the systems share them)
         first = build(values[0])
         frequencies, basis = natural_frequencies(first), reduction(first)
-        build = scaled_train(first, values[0])
+        if not any(has_errors(mesh) for mesh in train.meshes.values()):  # scaled_train is tested without errors
+            build = scaled_train(first, values[0])
         if method == "shooting" and dense(first, basis):
             scaled = scaled_periodic(first, values[0])
     from tqdm import tqdm
