@@ -4,8 +4,10 @@ Everything inside gearmj is SI (m, kg, s, N, rad, K) after parsing. A quantity s
 restricted grammar before pint sees it (:func:`split_quantity`): one decimal number, then a unit
 expression of unit names joined by ``*``, ``/`` or spaces, each with an optional small integer power
 (``lbf*s^2/in``, ``N m``, ``1/min``). No arithmetic on numbers and no unbounded power reaches pint, so
-``"9**9**9 N*m"`` is refused instead of evaluated. The pint registry is built on first use: a model
-file of bare SI numbers never builds it.
+``"9**9**9 N*m"`` is refused instead of evaluated. The common units of model files (:data:`FAST_UNITS`: in, mm,
+lbf*in, N*m, lbf/in, psi, rpm, deg, degF, ...) convert without pint, by pint's own factors recorded (the same
+numbers); any other unit goes to pint, whose registry is built on first use (importing pint and building the
+registry cost ~0.4 s, most of a warm ``gearmj run`` before this fast path).
 
 A rotational speed given in a unit without an angle (``"3000 1/min"``, ``"50 Hz"``) is a rotational
 frequency: revolutions per unit time, as ``min^-1`` is used on motor and gearbox nameplates.
@@ -83,6 +85,48 @@ def split_quantity(text: str, field: str, expected: str) -> tuple[float, str]:
     return magnitude, pint_unit
 
 
+#: unit expression (pint syntax, no spaces) -> (dimension, factor to the dimension's SI unit): pint's own conversion
+#: factors, recorded (tested equal to pint's bit for bit, so a model reads the same numbers with or without pint)
+FAST_UNITS: dict[str, tuple[str, float]] = {
+    "m": ("length", 1.0), "mm": ("length", 0.001), "cm": ("length", 0.01), "um": ("length", 1e-06),
+    "in": ("length", 0.0254), "ft": ("length", 0.30479999999999996),
+    "1/in": ("inverse_length", 39.37007874015748), "1/mm": ("inverse_length", 1000.0), "1/m": ("inverse_length", 1.0),
+    "rad": ("angle", 1.0), "deg": ("angle", 0.017453292519943295),
+    "kg": ("mass", 1.0), "g": ("mass", 0.001), "lb": ("mass", 0.4535923700000001),
+    "lbf*s**2/in": ("mass", 175.12683524647645),
+    "kg*m**2": ("inertia", 1.0), "kg*mm**2": ("inertia", 1e-06), "lbf*s**2*in": ("inertia", 0.11298482902761671),
+    "N*m": ("torque", 1.0), "N*mm": ("torque", 0.001), "lbf*in": ("torque", 0.11298482902761671),
+    "lbf*ft": ("torque", 1.3558179483314006),
+    "rad/s": ("speed", 1.0), "rpm": ("speed", 0.10471975511965977), "rev/min": ("speed", 0.10471975511965977),
+    "K": ("temperature", 1.0),
+    "N/m": ("stiffness", 1.0), "N/mm": ("stiffness", 1000.0), "N/um": ("stiffness", 1000000.0),
+    "lbf/in": ("stiffness", 175.12683524647645),
+    "Pa": ("pressure", 1.0), "MPa": ("pressure", 1000000.0), "GPa": ("pressure", 1000000000.0),
+    "N/mm**2": ("pressure", 1000000.0), "psi": ("pressure", 6894.7572931683635),
+    "kg/m**3": ("density", 1.0), "lbf*s**2/in**4": ("density", 10686895.178201323),
+    "m**2/s": ("kinematic_viscosity", 1.0), "mm**2/s": ("kinematic_viscosity", 1e-06),
+    "cSt": ("kinematic_viscosity", 1.0000000000000002e-06),
+    "Pa*s": ("dynamic_viscosity", 1.0), "mPa*s": ("dynamic_viscosity", 0.001), "cP": ("dynamic_viscosity", 0.001),
+    "1/Pa": ("inverse_pressure", 1.0), "1/GPa": ("inverse_pressure", 1e-09),
+    "s": ("time", 1.0), "ms": ("time", 0.001), "us": ("time", 1e-06), "m/s": ("velocity", 1.0),
+    "N*m/rad": ("torsional_stiffness", 1.0), "lbf*in/rad": ("torsional_stiffness", 0.11298482902761671),
+    "N*m*s/rad": ("rotational_damping", 1.0),
+}
+#: offset temperatures: name -> (scale, offset) to kelvin as pint converts them (degF = 5/9 K, offset 233.15 + 200/9)
+OFFSET_UNITS = {"degC": (1.0, 273.15), "degF": (5 / 9, 233.15 + 200 / 9)}
+
+
+def _fast_to_si(magnitude: float, unit: str, dimension: str) -> float | None:
+    """The SI value of a :data:`FAST_UNITS` or :data:`OFFSET_UNITS` unit read as ``dimension``, or None (pint then
+    converts it, and words any error)."""
+    key = re.sub(r"\s*([*/])\s*", r"\1", unit)
+    if key in OFFSET_UNITS:
+        scale, offset = OFFSET_UNITS[key]
+        return magnitude * scale + offset if dimension == "temperature" else None
+    known, factor = FAST_UNITS.get(key, (None, 0.0))
+    return magnitude * factor if known == dimension else None
+
+
 @lru_cache(maxsize=1)
 def registry():
     """The pint unit registry (built on first use: importing pint and its definitions costs ~0.2 s)."""
@@ -134,6 +178,9 @@ def _string_to_si(text: str, dimension: str, field: str, expected: str) -> float
             return magnitude
         raise ModelError(f"{field} = {text!r} is a string without a unit; expected {expected} "
                          "(or a bare number, which is read as SI).")
+    fast = _fast_to_si(magnitude, unit, dimension)
+    if fast is not None:
+        return fast
     import pint
 
     ureg = registry()
