@@ -192,14 +192,18 @@ def _node_load(tables, i, grid, delta, delta_rate, forced, roll_rate):
 
 
 @njit(cache=True, inline="always")
-def _blended_flank(tables, j0, j1, w, delta, delta_rate, forced, roll_rate, sums):
+def _blended_flank(tables, j0, j1, w, delta, delta_rate, forced, roll_rate, sums, hold, offset):
     """Add to ``sums`` (normal, friction, pinion-arm moment, gear-arm moment) the blended node loads of the pairs of
-    ``tables`` in contact by the unilateral rule on the interpolated penetration and load."""
+    ``tables`` in contact by the unilateral rule on the interpolated penetration and load; where ``hold`` (pair
+    ``offset + i``; an empty array: none) is 0 or 1 the pair is held apart or in contact instead (a held mode)."""
     for i in range(tables.shape[1]):
         load0 = _node_load(tables, i, j0, delta, delta_rate, forced, roll_rate)
         load1 = _node_load(tables, i, j1, delta, delta_rate, forced, roll_rate)
-        penetration = delta - forced * ((1.0 - w) * tables[ERROR, i, j0] + w * tables[ERROR, i, j1])
-        if not in_contact(penetration, (1.0 - w) * load0 + w * load1):
+        mode = hold[offset + i] if hold.shape[0] > 0 else -1
+        if mode < 0:
+            penetration = delta - forced * ((1.0 - w) * tables[ERROR, i, j0] + w * tables[ERROR, i, j1])
+            mode = 1 if in_contact(penetration, (1.0 - w) * load0 + w * load1) else 0
+        if mode == 0:
             continue
         for grid, weight, load in ((j0, 1.0 - w, load0), (j1, w, load1)):
             friction = tables[MU, i, grid] * load
@@ -212,9 +216,12 @@ def _blended_flank(tables, j0, j1, w, delta, delta_rate, forced, roll_rate, sums
 @njit(cache=True, inline="always")
 def blended_contact_loads(tables: np.ndarray, coast_tables: np.ndarray, base_pitch: float, r_bp: float, r_bg: float,
                           pressure_angle: float, roll: float, roll_rate: float, q: np.ndarray, q_rate: np.ndarray,
-                          forced: float, law: int, backlash: float, sums: np.ndarray, out: np.ndarray) -> None:
+                          forced: float, law: int, backlash: float, sums: np.ndarray, out: np.ndarray,
+                          hold: np.ndarray) -> None:
     """Mesh loads (6,) on (th_p, th_g, x_p, x_g, y_p, y_g) into ``out`` with the contact ``law``, blended between the
-    two table positions around s (module docstring); ``sums`` is a scratch array of 4.
+    two table positions around s (module docstring); ``sums`` is a scratch array of 4. ``hold`` (int64, the drive
+    pairs then the coast pairs; empty: the rule decides) holds each pair apart (0) or in contact (1), or leaves it
+    to the rule (-1): the mode of an event-located step (:mod:`gearmj.mj.events`).
 
     LINEAR is :func:`gearmj.mesh.spur.blended_mesh_loads` itself (bit-identical). UNILATERAL: each drive pair's node
     loads count while its interpolated penetration and load are positive. BACKLASH adds the coast pairs across the
@@ -227,7 +234,7 @@ def blended_contact_loads(tables: np.ndarray, coast_tables: np.ndarray, base_pit
     delta_rate = r_bp * q_rate[0] - r_bg * q_rate[1] + q_rate[2] - q_rate[3]
     j0, j1, w = periodic_cell(roll / base_pitch, tables.shape[2])
     sums[:] = 0.0
-    _blended_flank(tables, j0, j1, w, delta, delta_rate, forced, roll_rate, sums)
+    _blended_flank(tables, j0, j1, w, delta, delta_rate, forced, roll_rate, sums, hold, 0)
     out[0] = -r_bp * sums[0] - sums[2]
     out[1] = r_bg * sums[0] + sums[3]
     out[2] = -sums[0]
@@ -238,7 +245,8 @@ def blended_contact_loads(tables: np.ndarray, coast_tables: np.ndarray, base_pit
         coast = coast_dte(q, r_bp, r_bg, pressure_angle)
         coast_rate = coast_dte(q_rate, r_bp, r_bg, pressure_angle)
         sums[:] = 0.0
-        _blended_flank(coast_tables, j0, j1, w, -coast - backlash, -coast_rate, forced, roll_rate, sums)
+        _blended_flank(coast_tables, j0, j1, w, -coast - backlash, -coast_rate, forced, roll_rate, sums, hold,
+                       tables.shape[1])
         c2, s2 = math.cos(2.0 * pressure_angle), math.sin(2.0 * pressure_angle)
         out[0] += r_bp * sums[0] - sums[2]
         out[1] += -r_bg * sums[0] + sums[3]
@@ -246,6 +254,39 @@ def blended_contact_loads(tables: np.ndarray, coast_tables: np.ndarray, base_pit
         out[3] -= c2 * sums[0] - s2 * sums[1]
         out[4] += -s2 * sums[0] - c2 * sums[1]
         out[5] -= -s2 * sums[0] - c2 * sums[1]
+
+
+@njit(cache=True, inline="always")
+def _flank_functions(tables, j0, j1, w, delta, delta_rate, roll_rate, scale, h, g, path, offset):
+    """Contact function, penetration and path flag of the pairs of ``tables`` (:func:`contact_functions`) into
+    ``h``, ``g``, ``path`` from index ``offset``."""
+    for i in range(tables.shape[1]):
+        load = ((1.0 - w) * _node_load(tables, i, j0, delta, delta_rate, 1.0, roll_rate)
+                + w * _node_load(tables, i, j1, delta, delta_rate, 1.0, roll_rate))
+        g[offset + i] = delta - ((1.0 - w) * tables[ERROR, i, j0] + w * tables[ERROR, i, j1])
+        h[offset + i] = min(scale * g[offset + i], load)
+        path[offset + i] = ((1.0 - w) * (tables[STIFFNESS, i, j0] + tables[DAMPING, i, j0])
+                            + w * (tables[STIFFNESS, i, j1] + tables[DAMPING, i, j1])) > 0.0
+
+
+@njit(cache=True)
+def contact_functions(tables: np.ndarray, coast_tables: np.ndarray, base_pitch: float, r_bp: float, r_bg: float,
+                      pressure_angle: float, roll: float, roll_rate: float, q: np.ndarray, q_rate: np.ndarray,
+                      law: int, backlash: float, scale: float, h: np.ndarray, g: np.ndarray, path: np.ndarray) -> None:
+    """What an event-located step watches, per drive pair then coast pair (backlash) of one mesh at the state
+    (``q``, ``q_rate``) on (th_p, th_g, x_p, x_g, y_p, y_g): the contact function h_i = min(``scale`` g_i, L_i) (N;
+    positive exactly when :func:`blended_contact_loads`' rule puts the pair in contact, continuous in the state), the
+    penetration g_i (m) and whether the pair is on its path of contact (interpolated k or c nonzero), into ``h``,
+    ``g``, ``path``. ``scale`` (N/m) weighs the penetration against the load."""
+    delta = r_bp * q[0] - r_bg * q[1] + q[2] - q[3]
+    delta_rate = r_bp * q_rate[0] - r_bg * q_rate[1] + q_rate[2] - q_rate[3]
+    j0, j1, w = periodic_cell(roll / base_pitch, tables.shape[2])
+    _flank_functions(tables, j0, j1, w, delta, delta_rate, roll_rate, scale, h, g, path, 0)
+    if law == BACKLASH and coast_tables.shape[1] > 0:
+        coast = coast_dte(q, r_bp, r_bg, pressure_angle)
+        coast_rate = coast_dte(q_rate, r_bp, r_bg, pressure_angle)
+        _flank_functions(coast_tables, j0, j1, w, -coast - backlash, -coast_rate, roll_rate, scale, h, g, path,
+                         tables.shape[1])
 
 
 @njit(cache=True)

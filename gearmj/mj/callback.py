@@ -98,6 +98,8 @@ class PythonMeshForce:
     def __init__(self, system: TrainSystem, addresses: np.ndarray, clock: int, phase: int) -> None:
         self.system, self.addresses, self.clock, self.phase = system, addresses, clock, phase
         self.frames = frame_map(system)
+        self.holds = {m.name: np.full(m.cycle.tables.shape[1] + m.contact.coast.shape[1], -1, dtype=np.int64)
+                      for m in system.meshes if m.nonlinear}
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         q, q_rate = data.qpos[self.addresses], data.qvel[self.addresses]
@@ -109,7 +111,8 @@ class PythonMeshForce:
         if self.phase == ACTUAL:
             roll = {m.name: (m.pinion_radius * q[m.pinion_hinge] + m.roll_offset, m.pinion_radius * q_rate[m.pinion_hinge])
                     for m in self.system.meshes}
-        data.qfrc_passive[self.addresses] += reference_loads(self.system, q, q_rate, float(data.qpos[self.clock]), roll)
+        data.qfrc_passive[self.addresses] += reference_loads(self.system, q, q_rate, float(data.qpos[self.clock]), roll,
+                                                             self.holds)
 
 
 def mapped_reference(system: TrainSystem, frames: FrameMap, q_mj: np.ndarray, q_mj_rate: np.ndarray,
@@ -196,10 +199,13 @@ REGISTRY = _Registry()
 
 
 class MeshForceHandle:
-    """Keeps an attached callback entry alive; :meth:`detach` (or garbage collection of the data) ends it."""
+    """Keeps an attached callback entry alive; :meth:`detach` (or garbage collection of the data) ends it.
+    ``holds`` maps the names of the meshes with a contact law to their held contact modes (int64, drive then coast
+    pairs, -1: the rule decides; :mod:`gearmj.mj.events` writes them); empty for a system with planetary sets."""
 
-    def __init__(self, data: mujoco.MjData, row: int | None) -> None:
+    def __init__(self, data: mujoco.MjData, row: int | None, holds: dict[str, np.ndarray] | None = None) -> None:
         self._finalizer = weakref.finalize(data, REGISTRY.remove, data._address, row)
+        self.holds = holds or {}
 
     def detach(self) -> None:
         self._finalizer()
@@ -226,12 +232,17 @@ def attach(model: mujoco.MjModel, data: mujoco.MjData, system: TrainSystem, phas
     addresses = joint_addresses(model, [c.name for c in system.coordinates])
     clock = int(joint_addresses(model, [CLOCK_JOINT])[0])
     frames = frame_map(system)
+    holds = {}
     if compiled and frames is not None:  # the meshes read the system's coordinates gathered from the joints
         row = REGISTRY.add_compiled(data, pack_meshes(system, None, phase), clock, (addresses, system.speeds, frames))
     elif compiled:
-        row = REGISTRY.add_compiled(data, pack_meshes(system, addresses, phase), clock)
+        packed = pack_meshes(system, addresses, phase)
+        row = REGISTRY.add_compiled(data, packed, clock)
+        holds = {m.name: hold for m, hold in zip(system.meshes, packed.holds) if hold is not None}
     else:
-        REGISTRY.python[data._address] = PythonMeshForce(system, addresses, clock, PHASES[phase])
+        handler = PythonMeshForce(system, addresses, clock, PHASES[phase])
+        REGISTRY.python[data._address] = handler
         row = None
+        holds = handler.holds if frames is None else {}
     REGISTRY.install()
-    return MeshForceHandle(data, row)
+    return MeshForceHandle(data, row, holds)

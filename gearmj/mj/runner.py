@@ -27,6 +27,7 @@ from gearmj.errors import ModelError, SimulationError
 from gearmj.friction import is_frictionless
 from gearmj.mj.builder import CLOCK_JOINT, build_mjcf
 from gearmj.mj.callback import REGISTRY, attach, joint_addresses
+from gearmj.mj.events import ContactEvents
 from gearmj.mj.frames import frame_map
 from gearmj.sanity import require_finite, resolution_change
 from gearmj.system import StartState, TrainSystem, assumption_warnings, evaluate, rest_state, static_state
@@ -69,7 +70,8 @@ def check_actual_phase(system: TrainSystem, phase: str) -> None:
 
 
 class Simulation:
-    """A compiled system with its MjData and attached mesh callback, stepped by ``mujoco.rollout``."""
+    """A compiled system with its MjData and attached mesh callback, stepped by ``mujoco.rollout`` -- with a contact law
+    (and no planetary set) with its contact changes event-located (:class:`gearmj.mj.events.ContactEvents`)."""
 
     def __init__(self, system: TrainSystem, steps: int, phase: str = "nominal", compiled: bool = True,
                  timestep: float | None = None) -> None:
@@ -80,6 +82,8 @@ class Simulation:
         self.addresses = joint_addresses(self.mj_model, [c.name for c in system.coordinates])
         self.clock = int(joint_addresses(self.mj_model, [CLOCK_JOINT])[0])
         self.frames = frame_map(system)
+        self.events = (ContactEvents(self.mj_model, self.data, system, self.addresses, self.clock, phase, self.handle)
+                       if self.handle.holds else None)
         mujoco.mj_resetDataKeyframe(self.mj_model, self.data, 0)  # nominal speeds, torques, servo commands
 
     def set_state(self, start: StartState) -> None:
@@ -107,7 +111,10 @@ class Simulation:
         start = np.empty(mujoco.mj_stateSize(m, STATE))
         mujoco.mj_getState(m, d, start, STATE)
         control = np.tile(d.ctrl, (steps, 1)) if control is None else control
-        states = mujoco.rollout.rollout(m, d, start, control, nstep=steps)[0][0]
+        if self.events is not None:
+            states = self.events.advance(start, control)
+        else:
+            states = mujoco.rollout.rollout(m, d, start, control, nstep=steps)[0][0]
         bad = int(d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
         if bad or not np.all(np.isfinite(states[-1])):
             time = states[np.argmin(np.all(np.isfinite(states), axis=1)), 0] if not bad else states[-1, 0]
@@ -143,7 +150,7 @@ class Simulation:
     def contact(self, time: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> dict:
         """The ``contact`` blocks of the meshes with a contact law along a record
         (:func:`gearmj.system.contact.record_contact`)."""
-        return record_contact(self.system, time, *self.record(time, qpos, qvel))
+        return record_contact(self.system, time, *self.record(time, qpos, qvel), located=self.events is not None)
 
     def first_dte(self, time: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
         return self.coordinates(time, qpos, qvel)[0] @ self.system.reference.dte_row(self.system.size)

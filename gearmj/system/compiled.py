@@ -33,9 +33,10 @@ PHASES = {"nominal": NOMINAL, "actual": ACTUAL}
 MAX_ENTRIES = 32
 #: integer block: kind, entries E, state addresses[MAX_ENTRIES], mesh rows[MAX_ENTRIES], pairs, positions, table
 #: address, damping-table address, phase mode, pinion-hinge address, and for a spur mesh its contact law
-#: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address and per-pair table address; for a helical mesh
-#: with stiffness-proportional damping the rank r of its stiffness factors (0: none) and their address
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 10
+#: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address, per-pair table address and the address of its
+#: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
+#: of its stiffness factors (0: none) and their address
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 11
 TAIL = 2 + 2 * MAX_ENTRIES
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, base pitch, roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
@@ -78,6 +79,7 @@ class PackedMeshes:
     floats: np.ndarray   # (meshes, FLOAT_BLOCK)
     tables: tuple        # the law tables the addresses point to
     work: np.ndarray     # (4, 12) scratch for the gathered coordinates and loads
+    holds: tuple = ()    # per mesh: its held contact modes (int64, drive then coast pairs, -1: the rule), or None
 
 
 def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
@@ -87,7 +89,7 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
     addresses = np.arange(system.size) if addresses is None else np.asarray(addresses)
     ints = np.zeros((max(len(system.meshes), 1), INT_BLOCK), dtype=np.int64)
     floats = np.zeros((max(len(system.meshes), 1), FLOAT_BLOCK))
-    tables = []
+    tables, holds = [], []
     for m, mesh in enumerate(system.meshes):
         rows, slots = np.nonzero(mesh.selection)  # the selection as (mesh row, coordinate, coefficient) entries
         count = len(rows)
@@ -105,9 +107,10 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             if mesh.nonlinear:  # the contact law needs the per-pair tables and the coast flanks
                 full = np.ascontiguousarray(mesh.cycle.tables, dtype=np.float64)
                 coast = np.ascontiguousarray(mesh.contact.coast, dtype=np.float64)
-                ints[m, TAIL + 6:TAIL + 10] = (mesh.contact.law, coast.shape[1],
+                hold = np.full(full.shape[1] + coast.shape[1], -1, dtype=np.int64)
+                ints[m, TAIL + 6:TAIL + 11] = (mesh.contact.law, coast.shape[1],
                                                coast.ctypes.data if coast.shape[1] else full.ctypes.data,
-                                               full.ctypes.data)
+                                               full.ctypes.data, hold.ctypes.data)
                 floats[m, CONTACT:CONTACT + 2] = mesh.contact.gap, mesh.contact.pressure_angle
                 tables += [full, coast]
         else:
@@ -120,11 +123,13 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             if factors is not None:  # K_j = L_j R_j^T of low rank: the law reads the factors
                 ints[m, TAIL + 6:TAIL + 8] = factors.shape[3], factors.ctypes.data
                 tables.append(factors)
+        holds.append(hold if mesh.kind == "spur" and mesh.nonlinear else None)
         ints[m, TAIL + 4] = PHASES[phase]
         ints[m, TAIL + 5] = addresses[mesh.pinion_hinge]
         floats[m, MAX_ENTRIES:MAX_ENTRIES + 5] = (mesh.pinion_radius, mesh.gear_radius, mesh.table_pitch,
                                                   mesh.roll_speed, mesh.roll_offset)
-    return PackedMeshes(ints[:len(system.meshes)], floats[:len(system.meshes)], tuple(tables), np.zeros((4, 12)))
+    return PackedMeshes(ints[:len(system.meshes)], floats[:len(system.meshes)], tuple(tables), np.zeros((4, 12)),
+                        tuple(holds))
 
 
 def proportional_damping(stiffness: np.ndarray, damping: np.ndarray) -> float:
@@ -176,9 +181,10 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
         if ints[m, 0] == SPUR:  # a contact law (gearmj.mesh.contact) on the per-pair and coast tables
             tables = carray(f64_at(ints[m, tail + 9]), (7, ints[m, tail], samples))
             coast = carray(f64_at(ints[m, tail + 8]), (7, ints[m, tail + 7], samples))
+            hold = carray(i64_at(ints[m, tail + 10]), (ints[m, tail] + ints[m, tail + 7],))
             blended_contact_loads(tables, coast, pitch, r_bp, floats[m, base + 1], floats[m, CONTACT + 1], roll,
                                   roll_rate, local, local_rate, forced, ints[m, tail + 6], floats[m, CONTACT],
-                                  work[3], loads)
+                                  work[3], loads, hold)
             for k in range(count):
                 out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
             continue
@@ -198,11 +204,13 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
             out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
 
 
-def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, roll: dict | None = None) -> np.ndarray:
+def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, roll: dict | None = None,
+                    holds: dict | None = None) -> np.ndarray:
     """The mesh loads on the coordinates (n,) in plain Python/numpy: the reference :func:`apply_meshes` is tested
     against (spur: :func:`gearmj.mesh.spur.mesh_loads` at the two table positions, blended; a spur mesh with a
     contact law: :func:`gearmj.mesh.contact.blended_contact_loads`; helical: the tables blended). ``roll`` maps mesh
-    names to (s, ds/dt) (default: the nominal phase at ``clock``)."""
+    names to (s, ds/dt) (default: the nominal phase at ``clock``); ``holds`` mesh names to held contact modes (as
+    :attr:`PackedMeshes.holds`; default: the rule)."""
     out = np.zeros(system.size)
     for mesh in system.meshes:
         local = mesh.selection @ q[list(mesh.indices)]
@@ -212,7 +220,8 @@ def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, rol
             loads, sums = np.zeros(6), np.zeros(4)
             blended_contact_loads(mesh.cycle.tables, mesh.contact.coast, mesh.base_pitch, mesh.pinion_radius,
                                   mesh.gear_radius, mesh.contact.pressure_angle, s, rate, local, local_rate, 1.0,
-                                  mesh.contact.law, mesh.contact.gap, sums, loads)
+                                  mesh.contact.law, mesh.contact.gap, sums, loads,
+                                  (holds or {}).get(mesh.name, np.zeros(0, dtype=np.int64)))
             np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
             continue
         if mesh.kind == "spur":

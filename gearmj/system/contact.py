@@ -64,8 +64,10 @@ def flank_statistics(normal: np.ndarray, path: np.ndarray) -> dict[str, list]:
             "impact_load_n": peak, "min_pair_load_n": lowest}
 
 
-def record_contact(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None) -> dict:
-    """The run JSON ``contact`` block of every mesh with a contact law, keyed by mesh name (empty: all linear)."""
+def record_contact(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None,
+                   located: bool = False) -> dict:
+    """The run JSON ``contact`` block of every mesh with a contact law, keyed by mesh name (empty: all linear);
+    ``located``: the record's contact changes were event-located (its ``event_located``)."""
     blocks = {}
     for mesh in system.meshes:
         if mesh.contact is None or not mesh.contact.nonlinear:
@@ -80,7 +82,7 @@ def record_contact(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, 
             names += [f"coast{i}" for i in range(flanks["coast"][0].shape[0])]
             back = int(sum(coast["impacts"]))
             drive = {key: drive[key] + coast[key] for key in drive}
-        blocks[mesh.name] = contact_block(mesh.contact, names, drive, back, lost, located=False)
+        blocks[mesh.name] = contact_block(mesh.contact, names, drive, back, lost, located=located)
     return blocks
 
 
