@@ -7,7 +7,7 @@ the relative momentum m_e delta' plus the impulse of the mean load); the jumps o
 folds of the harmonic-balance continuation (a second method); the jump vanishing when the torque rises.
 Consistency (labelled): the linear default is bit-identical to an explicit ``mesh.contact = "linear"`` and to
 the linear law; the compiled contact law equals the linear law with every pair in contact and zero with none;
-MuJoCo's stateless callback agrees with the lumped event-located run on a separating run.
+MuJoCo's event-located run agrees with the lumped event-located run on a separating run.
 """
 
 from __future__ import annotations
@@ -212,18 +212,20 @@ def test_mean_pair_load_balances_the_torque_over_the_separating_orbit():
 
 @pytest.mark.slow
 def test_mujoco_agrees_with_the_lumped_event_located_run_on_a_separating_run(light_runs):
-    """Consistency (plumbing, not physics): MuJoCo with the compiled stateless callback, started from the lumped
-    contact orbit, against the lumped event-located orbit -- DTE and bearing-force mesh orders and the impact load
-    agree to the smearing of one contact change over one RK4 step."""
+    """Consistency (plumbing, not physics): MuJoCo with its contact changes event-located (gearmj.mj.events), started
+    from the lumped contact orbit, against the lumped event-located orbit -- DTE, x_p and bearing-force mesh orders
+    1..5 and the impact load agree to 1e-9 (measured 2.4e-12; the stateless callback alone: 1.5e-5)."""
     from gearmj.studies import RunOptions, run
 
     _, lumped = light_runs
     mujoco = run(light("mesh.contact=unilateral"), "mujoco", RunOptions(cycles=4))
-    for name in ("dte_m", "fpbx_n"):
-        assert mujoco.harmonics[name][0] == pytest.approx(lumped.harmonics[name][0], rel=1e-4)
+    for name in ("dte_m", "xp_m", "fpbx_n"):
+        ours, reference = np.array(mujoco.harmonics[name][:5]), np.array(lumped.harmonics[name][:5])
+        assert np.abs(ours - reference).max() <= 1e-9 * np.abs(reference).max()
     block, reference = mujoco.to_json()["contact"], lumped.to_json()["contact"]
-    assert not block["event_located"] and block["contact_lost"]
-    assert max(block["impact_load_n"]) == pytest.approx(max(reference["impact_load_n"]), rel=1e-3)
+    assert block["event_located"] and block["contact_lost"]
+    assert not any("no steady state" in w for w in mujoco.warnings)
+    assert max(block["impact_load_n"]) == pytest.approx(max(reference["impact_load_n"]), rel=1e-9)
     assert min(float(v.min()) for k, v in mujoco.outputs.items() if k.startswith("normal_")) >= 0.0
 
 
