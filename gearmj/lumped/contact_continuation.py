@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearmj.analysis.export import Exportable, frame, variable, xarray
 from gearmj.blas import single_blas_thread
 from gearmj.errors import ModelError
 from gearmj.friction import depends_on_speed
@@ -33,9 +34,12 @@ DEFAULT_HARMONICS = 20
 
 
 @dataclass(frozen=True)
-class ContinuedSweep:
+class ContinuedSweep(Exportable):
     """The continued branch over speed (``speed`` rad/s along the branch), its folds (rad/s) and the up and down
-    sweeps read off its stable segments at ``values`` (RMS of the DTE about its mean, m; NaN off the branch)."""
+    sweeps read off its stable segments at ``values`` (RMS of the DTE about its mean, m; NaN off the branch).
+
+    ``to_dataframe()``: one row per continued solution; ``to_xarray()``: the branch over ``point``, the sweeps over
+    (``branch``, ``value``), the folds; ``save(path)`` by extension (:class:`gearmj.analysis.export.Exportable`)."""
 
     values: np.ndarray
     response: FrequencyResponse
@@ -52,8 +56,46 @@ class ContinuedSweep:
 
         return plot_continuation(self)
 
+    def stability(self) -> list[str]:
+        """``stable`` / ``unstable`` per continued solution (the shooting check's Floquet multipliers)."""
+        return ["stable" if s else "unstable" for s in self.response.stable]
+
+    def to_dataframe(self):
+        """One row per continued solution in branch order: ``speed_rad_per_s``, ``speed_rpm``, ``rms_dte_m``,
+        ``stability``, ``max_floquet_multiplier``; ``attrs["units"]`` giving each column's unit."""
+        columns = {"speed_rad_per_s": self.speed, "speed_rpm": self.speed * 30.0 / np.pi,
+                   "rms_dte_m": self.response.amplitude, "stability": self.stability(),
+                   "max_floquet_multiplier": self.response.max_multiplier}
+        return frame(columns, {"speed_rad_per_s": "rad/s", "speed_rpm": "rpm", "rms_dte_m": "m"})
+
+    def to_xarray(self):
+        """Dataset: the continued branch over ``point`` (``continuation_speed_rad_per_s``, ``continuation_rms_dte_m``,
+        ``continuation_stability``, ``continuation_max_floquet_multiplier``), the up and down sweeps ``sweep_rms_dte_m``
+        over (``branch``, ``value``; values ascending), ``folds_rad_per_s`` over ``fold``; terms and warnings in the
+        attributes."""
+        xr = xarray()
+        names = list(self.sweeps)
+        sweeps = np.stack([self.sweeps[n] if n == "up" else np.asarray(self.sweeps[n])[::-1] for n in names])
+        data = {"continuation_speed_rad_per_s": variable("point", self.speed, "speed", "rad/s", "pinion speed"),
+                "continuation_rms_dte_m": variable("point", self.response.amplitude, "dte_m", "m",
+                                                   "dynamic transmission error, RMS about the mean"),
+                "continuation_stability": ("point", np.asarray(self.stability(), dtype=str),
+                                           {"units": "", "long_name": "solution stability"}),
+                "continuation_max_floquet_multiplier": variable("point", self.response.max_multiplier,
+                                                                "max_floquet_multiplier", "",
+                                                                "largest |Floquet multiplier|"),
+                "sweep_rms_dte_m": variable(("branch", "value"), sweeps, "dte_m", "m",
+                                            "dynamic transmission error, RMS about the mean, on the stable branch"),
+                "folds_rad_per_s": variable("fold", self.folds, "folds", "rad/s", "pinion speed at the folds")}
+        coords = {"branch": ("branch", names, {"units": "", "long_name": "sweep direction"}),
+                  "value": ("value", self.values, {"units": "rad/s", "long_name": "pinion speed"}),
+                  "speed_rpm": ("value", self.values * 30.0 / np.pi, {"units": "rpm", "long_name": "pinion speed"})}
+        return xr.Dataset(data, coords=coords, attrs={"axis": "speed", "method": "hbm",
+                                                      "harmonic_balance_terms": self.harmonics,
+                                                      "warnings": list(self.warnings)})
+
     def to_json(self) -> dict:
-        stability = ["stable" if s else "unstable" for s in self.response.stable]
+        stability = self.stability()
         return {"axis": "speed", "method": "hbm", "direction": "both", "values": self.values.tolist(),
                 "harmonic_balance_terms": self.harmonics,
                 "continuation": {"speed": self.speed.tolist(), "dte_rms_m": self.response.amplitude.tolist(),

@@ -17,6 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearmj.analysis.export import Exportable, frame, jsonable, variable, xarray
+from gearmj.analysis.quantities import describe, unit_of
+from gearmj.analysis.sweeps import AXIS_UNITS
 from gearmj.blas import single_blas_thread
 from gearmj.errors import ModelError
 from gearmj.friction import depends_on_speed
@@ -35,8 +38,11 @@ CONTACT_SWEEP_METHODS = ("shooting", "time")
 
 
 @dataclass(frozen=True)
-class ContactSweepResult:
-    """The branches of a sweep with a contact law: {"up": Branch, "down": Branch} as asked, and the warnings."""
+class ContactSweepResult(Exportable):
+    """The branches of a sweep with a contact law: {"up": Branch, "down": Branch} as asked, and the warnings.
+
+    ``to_dataframe()``: one row per branch and value; ``to_xarray()``: over (``branch``, ``value``, ``order``);
+    ``save(path)`` by extension (:class:`gearmj.analysis.export.Exportable`)."""
 
     axis: str
     direction: str
@@ -82,6 +88,75 @@ class ContactSweepResult:
 
         return plot_branches(self, output)
 
+    def columns(self) -> dict[str, np.ndarray]:
+        """One row per branch and value, in sweep order: ``branch``, the swept value (and rpm), ``stability``,
+        ``max_floquet_multiplier``, ``separations_per_period``, ``min_pair_load_n``, ``rms_<output>`` (RMS about the
+        mean over the orbit) and ``<output>_h<k>`` (mesh-order amplitudes), SI."""
+        key, _, unit, factor = AXIS_UNITS[self.axis]
+        rows = [(name, branch) for name, branch in self.branches.items()]
+        values = np.concatenate([np.asarray(b.values, float) for _, b in rows])
+        columns = {"branch": np.concatenate([[name] * len(b.values) for name, b in rows]), key: values}
+        if unit == "rpm":
+            columns["speed_rpm"] = values * factor
+        columns["stability"] = np.concatenate([b.stability for _, b in rows])
+        columns["max_floquet_multiplier"] = np.concatenate([b.max_multiplier for _, b in rows]).astype(float)
+        columns["separations_per_period"] = np.array([r.separations for _, b in rows for r in b.responses], float)
+        columns["min_pair_load_n"] = np.array([r.min_pair_load for _, b in rows for r in b.responses], float)
+        for name in self.first.responses[0].harmonics:
+            columns[f"rms_{name}"] = np.concatenate([b.measure(name) for _, b in rows])
+            amplitudes = np.concatenate([[r.harmonics[name] for r in b.responses] for _, b in rows])
+            for k in range(amplitudes.shape[1]):
+                columns[f"{name}_h{k + 1}"] = amplitudes[:, k]
+        return columns
+
+    def to_dataframe(self):
+        """:meth:`columns` as a DataFrame, ``attrs["units"]`` giving each column's unit."""
+        columns = self.columns()
+        units = {name: unit_of(name.rsplit("_h", 1)[0]) for name in columns}
+        units.update({"branch": "", "stability": "", "max_floquet_multiplier": "", "separations_per_period": "",
+                      "speed_rpm": "rpm"})
+        return frame(columns, units)
+
+    def to_xarray(self):
+        """Dataset over (``branch``, ``value``, ``order``), the values ascending (a down branch reversed into that
+        order): ``harmonics_<output>``, ``rms_<output>``, ``stability``, ``max_floquet_multiplier``,
+        ``separations_per_period``, ``min_pair_load_n``; the swept value (and rpm) as coordinates; axis, direction,
+        method, jumps (JSON) and warnings in the attributes."""
+        xr = xarray()
+        key, label, unit, factor = AXIS_UNITS[self.axis]
+        names = list(self.branches)
+        ordered = [_ascending(branch) for branch in self.branches.values()]
+        values = np.asarray(ordered[0][0].values, float)
+        dims = ("branch", "value")
+
+        def stack(get):
+            return np.stack([np.asarray([get(branch, j) for j in order]) for branch, order in ordered])
+
+        outputs = list(self.first.responses[0].harmonics)
+        data = {"stability": (dims, stack(lambda b, j: b.stability[j]).astype(str),
+                              {"units": "", "long_name": "orbit stability"}),
+                "max_floquet_multiplier": variable(dims, stack(lambda b, j: b.max_multiplier[j]).astype(float),
+                                                   "max_floquet_multiplier", "", "largest |Floquet multiplier|"),
+                "separations_per_period": variable(dims, stack(lambda b, j: b.responses[j].separations),
+                                                   "separations_per_period", "", "tooth separations per period"),
+                "min_pair_load_n": variable(dims, stack(lambda b, j: b.responses[j].min_pair_load), "min_pair_load_n",
+                                            "N", "smallest pair load on the path of contact")}
+        for name in outputs:
+            data[f"rms_{name}"] = variable(dims, stack(lambda b, j, n=name: b.responses[j].rms[n]), name, unit_of(name),
+                                           f"{describe(name)}, RMS about the mean")
+            data[f"harmonics_{name}"] = variable(dims + ("order",), stack(lambda b, j, n=name: b.responses[j].harmonics[n]),
+                                                 name, unit_of(name), f"{describe(name)}, mesh-order amplitudes")
+        orders = data[f"harmonics_{outputs[0]}"][1].shape[2]
+        coords = {"branch": ("branch", names, {"units": "", "long_name": "sweep direction"}),
+                  "value": ("value", values, {"units": unit_of(key), "long_name": label}),
+                  "order": ("order", np.arange(1, orders + 1), {"units": "", "long_name": "mesh order"})}
+        if unit == "rpm":
+            coords["speed_rpm"] = ("value", values * factor, {"units": "rpm", "long_name": label})
+        jumps = {name: [list(pair) for pair in pairs] for name, pairs in self.jumps().items()}
+        return xr.Dataset(data, coords=coords, attrs={"axis": self.axis, "direction": self.direction,
+                                                      "method": self.method, "jumps": jsonable(jumps),
+                                                      "warnings": list(self.warnings)})
+
     def to_json(self) -> dict:
         first = self.first.to_json()
         return {"axis": self.axis, "direction": self.direction, "method": self.method, "values": first["values"],
@@ -89,6 +164,11 @@ class ContactSweepResult:
                 "branches": {name: branch.to_json() for name, branch in self.branches.items()},
                 "jumps": {name: [list(pair) for pair in pairs] for name, pairs in self.jumps().items()},
                 "warnings": list(self.warnings)}
+
+
+def _ascending(branch: Branch) -> tuple[Branch, list[int]]:
+    """``branch`` and the indices that put its values in ascending order."""
+    return branch, [int(j) for j in np.argsort(branch.values, kind="stable")]
 
 
 def contact_builder(model: GearPair | GearTrain, axis: str, dof: int | None = None):

@@ -9,12 +9,12 @@ the piecewise-linear coefficients have kinks) is a step boundary, as in :func:`g
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from gearmj.errors import ModelError
-from gearmj.nonlinear.kernel import CONTACT, SEPARATION, event_rk4, pair_values
+from gearmj.nonlinear.kernel import CONTACT, SEPARATION, contact_modes, event_rk4
 from gearmj.nonlinear.system import ContactSystem
 
 #: most events kept in a run's log
@@ -31,14 +31,9 @@ def steps_per_period(system: ContactSystem, requested: int) -> int:
 def contact_set(system: ContactSystem, state: np.ndarray, time: float = 0.0) -> np.ndarray:
     """(pairs,) int64 contact set at (time, state) by the contact rule (bilateral pairs always in contact)."""
     arrays = system.arrays
-    z = np.asarray(state, dtype=float).reshape(-1, 1)
-    active = np.ones(system.pairs, dtype=np.int64)
-    for p in range(system.pairs):
-        if arrays.unilateral[p]:
-            gap, load, path, *_ = pair_values(time, system.period, z, p, arrays.pair_stiffness, arrays.pair_damping,
-                                              arrays.pair_offset, arrays.pair_offset_slope, arrays.gap_rows)
-            active[p] = int(gap > 0 and (load > 0 or not path))
-    return active
+    z = np.ascontiguousarray(state, dtype=float).reshape(-1, 1)
+    return contact_modes(float(time), system.period, z, arrays.unilateral, arrays.pair_stiffness, arrays.pair_damping,
+                         arrays.pair_offset, arrays.pair_offset_slope, arrays.gap_rows)
 
 
 @dataclass(frozen=True)
@@ -107,12 +102,24 @@ def integrate(system: ContactSystem, state: np.ndarray, periods: int, steps: int
 @dataclass(frozen=True)
 class PeriodMap:
     """The period map at a start state: z(kT), the monodromy Phi(kT) (None without variations), the number of
-    contact changes, and (when recorded) the run of the orbit itself, every step."""
+    contact changes, and (when recorded) the run of the orbit itself, every step, with the variations along it
+    (N, 2n, 2n: dz(t)/dz(0), saltation included; None without variations)."""
 
     state: np.ndarray
     monodromy: np.ndarray | None
     crossings: int
     run: ContactRun | None
+    variations: np.ndarray | None = None
+
+    def shifted(self, system: ContactSystem, step: np.ndarray) -> tuple[np.ndarray, ContactRun]:
+        """The map and the recorded run from the start state plus ``step``, to first order (the variations; the
+        contact sets, events and contact times of the recorded run): a Newton-corrected orbit without a second
+        integration."""
+        n = system.size
+        shift = self.variations @ step
+        run = replace(self.run, q=self.run.q + shift[:, :n], q_rate=self.run.q_rate + shift[:, n:],
+                      final_state=self.run.final_state + shift[-1])
+        return self.state + self.monodromy @ step, run
 
 
 def period_map(system: ContactSystem, state: np.ndarray, steps: int, periods: int = 1, variational: bool = True,
@@ -129,7 +136,8 @@ def period_map(system: ContactSystem, state: np.ndarray, steps: int, periods: in
     out = _propagate(system, z0, modes, total, h, 0.0, stride, locate)
     end = out[0][-1]
     return PeriodMap(end[:, 0].copy(), end[:, 1:].copy() if variational else None, len(out[3]),
-                     _run(system, out, 0.0, h, stride) if record else None)
+                     _run(system, out, 0.0, h, stride) if record else None,
+                     out[0][:, :, 1:] if record and variational else None)
 
 
 def pair_loads(system: ContactSystem, run: ContactRun) -> np.ndarray:

@@ -101,6 +101,18 @@ def pair_values(t, period, z, p, PK, PC, PE, PS, A):
 
 
 @njit(cache=True)
+def contact_modes(t, period, z, UNI, PK, PC, PE, PS, A):
+    """(pairs,) int64 contact set at (t, state column 0 of ``z``) by the contact rule: bilateral pairs 1, a pair off
+    its path of contact takes g > 0."""
+    active = np.ones(PK.shape[0], dtype=np.int64)
+    for p in range(PK.shape[0]):
+        if UNI[p] != 0:
+            gap, load, path, _, _, _, _, _ = pair_values(t, period, z, p, PK, PC, PE, PS, A)
+            active[p] = 1 if (gap > 0.0 and (load > 0.0 or not path)) else 0
+    return active
+
+
+@njit(cache=True)
 def _refresh(t, period, z, active, UNI, PK, PC, PE, PS, A):
     """Stateless contact rule at the state column 0: the mode every unilateral pair should have."""
     for p in range(PK.shape[0]):

@@ -5,6 +5,12 @@ the monodromy Phi of :func:`gearmj.nonlinear.integrate.period_map` (the mode fun
 saltation matrices of every crossing, Leine & Nijmeijer 2004, ch. 7), which is the exact Jacobian of P away from
 grazing. Its eigenvalues are the Floquet multipliers; the orbit is stable when all lie inside the unit circle,
 loses stability at a fold through +1 (the jump of a sweep) and to a period-doubled orbit through -1.
+
+A guess already close to the orbit (a sweep's extrapolation of the previous orbits; ``accept``) takes one Newton
+step and no second integration: the orbit run and the map are shifted along the recorded variations
+(:meth:`~gearmj.nonlinear.integrate.PeriodMap.shifted`), exact to first order. The residual left is second order in
+the guess's (He II-B, 6 DOF: 1e-15 without contact changes in the period, about 3e-5 times the guess's with them,
+measured over a 200-speed sweep), so ``accept`` = sqrt(tolerance) keeps the orbit within the tolerance.
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ class PeriodicOrbit:
     iterations: int
     residual: float
     run: ContactRun | None = field(default=None, repr=False, compare=False)   # the orbit, every step
+    predicted: bool = False       # accepted on the Newton step (``residual`` is then the guess's; module docstring)
 
     @property
     def max_multiplier(self) -> float:
@@ -64,13 +71,23 @@ def residual_norm(system: ContactSystem, state: np.ndarray, difference: np.ndarr
 
 
 def shoot(system: ContactSystem, guess: np.ndarray, steps: int, periods: int = 1, tolerance: float = 1e-10,
-          max_iterations: int = 25) -> PeriodicOrbit:
-    """Newton shooting from ``guess`` (2n,) with ``steps`` RK4 steps per period (damped by step halving)."""
+          max_iterations: int = 25, accept: float = 0.0) -> PeriodicOrbit:
+    """Newton shooting from ``guess`` (2n,) with ``steps`` RK4 steps per period (damped by step halving). A guess
+    whose residual is at most ``accept`` (and above ``tolerance``, no grazing crossing) is corrected by one Newton
+    step without a second integration (module docstring)."""
     z = np.asarray(guess, dtype=float).copy()
     mapped = period_map(system, z, steps, periods, record=True)
     end, phi = mapped.state, mapped.monodromy
     defect = end - z
     error = residual_norm(system, z, defect)
+    if tolerance < error <= accept and mapped.run.grazing == 0:
+        try:
+            step = np.linalg.solve(phi - np.eye(z.size), -defect)
+        except np.linalg.LinAlgError:
+            step = None
+        if step is not None:
+            _, run = mapped.shifted(system, step)
+            return PeriodicOrbit(z + step, np.linalg.eigvals(phi), periods, True, 1, error, run, predicted=True)
     iterations = 0
     while error > tolerance and iterations < max_iterations:
         iterations += 1
@@ -128,13 +145,13 @@ def settle(system: ContactSystem, state: np.ndarray, steps: int, max_periods: in
 
 
 def attractor(system: ContactSystem, start: np.ndarray, steps: int, tolerance: float = 1e-10,
-              guess: np.ndarray | None = None) -> PeriodicOrbit:
+              guess: np.ndarray | None = None, accept: float = 0.0) -> PeriodicOrbit:
     """The periodic attractor reached from ``start``: Newton from ``guess`` (default ``start``; a sweep passes the
-    secant extrapolation of the previous orbits); if it fails or lands on an unstable
+    extrapolation of the previous orbits, and ``accept`` for :func:`shoot`); if it fails or lands on an unstable
     orbit (past a fold: the jump), integrate until the transient has settled -- to tighter and tighter
     period-to-period changes, since the drift past a fold is slow -- and shoot again, over two periods when the
     orbit is flip-unstable (the period-doubled branch). A run that never settles is ``aperiodic``."""
-    orbit = shoot(system, start if guess is None else guess, steps, tolerance=tolerance)
+    orbit = shoot(system, start if guess is None else guess, steps, tolerance=tolerance, accept=accept)
     if orbit.stable:
         return orbit
     z = np.asarray(start, dtype=float)

@@ -21,6 +21,11 @@ from gearmj.nonlinear.shooting import APERIODIC, STABLE, PeriodicOrbit, attracto
 from gearmj.nonlinear.system import ContactSystem
 
 DIRECTIONS = ("up", "down", "both")
+#: orbits the predictor of a sweep's next Newton guess extrapolates (3: quadratic)
+PREDICTOR_POINTS = 3
+#: a guess whose period-map residual is within this factor of the tolerance takes one Newton step and no second
+#: integration (its residual after the step: below 3e-5 times the guess's on He II-B, see gearmj.nonlinear.shooting)
+ACCEPT_FACTOR = 1000.0
 
 
 @dataclass(frozen=True)
@@ -92,28 +97,40 @@ def sweep_order(values: Sequence[float], direction: str) -> list[list[float]]:
 def shooting_sweep(build: Callable[[float], ContactSystem], values: Sequence[float], steps: int, start: np.ndarray,
                    direction: str = "both", orders: int = 5, outputs: Sequence[str] | None = None,
                    tolerance: float = 1e-9) -> dict[str, Branch]:
-    """Sweeps by nonsmooth shooting from ``start`` (2n,): {"up": Branch, "down": Branch} as asked."""
+    """Sweeps by nonsmooth shooting from ``start`` (2n,): {"up": Branch, "down": Branch} as asked. Each value's
+    Newton starts from the extrapolation of the last stable orbits of the branch (:func:`extrapolate`); a guess
+    within ``ACCEPT_FACTOR`` tolerance is corrected by one Newton step without a second integration
+    (:func:`gearmj.nonlinear.shooting.shoot`)."""
     branches = {}
     state = np.asarray(start, dtype=float)
     for sequence in sweep_order(values, direction):
         branch = Branch("up" if sequence[0] <= sequence[-1] else "down")
-        previous = None                                   # (value, state) of the orbit before the last
+        history: list[tuple[float, np.ndarray]] = []      # the last stable orbits on one smooth branch
         for value in sequence:
             system = build(value)
-            orbit = attractor(system, state, steps, tolerance, _secant(previous, branch, value, state))
+            orbit = attractor(system, state, steps, tolerance, extrapolate(history, value),
+                              accept=ACCEPT_FACTOR * tolerance)
             _append(branch, system, value, orbit, steps, orders, outputs)
-            previous = (branch.values[-2], branch.states[-2]) if len(branch.values) > 1 and _smooth(branch) else None
+            smooth = len(branch.values) > 1 and _smooth(branch)
+            history = (history if smooth else [])[1 - PREDICTOR_POINTS:] + [(float(value), orbit.state)]
             state = orbit.state
         branches[branch.direction] = branch
     return branches
 
 
-def _secant(previous, branch: Branch, value: float, state: np.ndarray) -> np.ndarray | None:
-    """Linear extrapolation of the last two stable orbits to ``value`` (None without two on one branch)."""
-    if previous is None:
+def extrapolate(history: list[tuple[float, np.ndarray]], value: float) -> np.ndarray | None:
+    """The Lagrange polynomial through the (value, orbit state) points of ``history`` at ``value`` (None with fewer
+    than two points): linear through two, quadratic through three."""
+    if len(history) < 2:
         return None
-    last_value = branch.values[-1]
-    return state + (state - previous[1]) * (value - last_value) / (last_value - previous[0])
+    guess = np.zeros_like(history[-1][1])
+    for i, (v_i, z_i) in enumerate(history):
+        weight = 1.0
+        for j, (v_j, _) in enumerate(history):
+            if j != i:
+                weight *= (value - v_j) / (v_i - v_j)
+        guess += weight * z_i
+    return guess
 
 
 def _smooth(branch: Branch) -> bool:

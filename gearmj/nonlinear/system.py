@@ -95,8 +95,11 @@ class ContactSystem:
         return self.pair_stiffness.shape[0]
 
     def with_period(self, period: float) -> ContactSystem:
-        """The same system at another period (speed): positions, not times."""
-        return dataclasses.replace(self, period=float(period))
+        """The same system at another period (speed): positions, not times (the kernel arrays carry over)."""
+        other = dataclasses.replace(self, period=float(period))
+        if "arrays" in self.__dict__:
+            other.__dict__["arrays"] = self.__dict__["arrays"]
+        return other
 
     def with_force(self, force: np.ndarray) -> ContactSystem:
         """The same system with another constant or sampled force F0 (N): (n,) or (P, n)."""

@@ -101,17 +101,24 @@ def main() -> None:
     for method in (by_shooting, by_time, by_continuation):       # compile and warm outside the clock
         method()
     best = {name: math.inf for name in ("shooting", "time", "continuation")}
-    for _ in range(args.rounds):
+    ratios = []
+    for round_ in range(args.rounds):
+        seconds = {}
         for name, method in (("shooting", by_shooting), ("time", by_time), ("continuation", by_continuation)):
             began = time.perf_counter()
             result = method()
-            best[name] = min(best[name], time.perf_counter() - began)
+            seconds[name] = time.perf_counter() - began
+            best[name] = min(best[name], seconds[name])
             if name == "shooting":
                 shot = result
             elif name == "time":
                 timed = result
             else:
                 continued = result
+        ratios.append(seconds["time"] / seconds["shooting"])
+        print(f"round {round_ + 1}: shooting {seconds['shooting']:.3f} s, brute force {seconds['time']:.3f} s, "
+              f"continuation {seconds['continuation']:.3f} s; shooting speed-up {ratios[-1]:.1f}x; "
+              f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
     print(f"He Example II-B, {args.dof} DOF, {args.torque}, zeta_m {args.zeta}, unilateral contact; "
           f"{args.speeds} speeds {low:g}-{high:g} rpm up and down; RK4 {args.steps} steps per mesh cycle")
     for name, result, seconds in (("shooting", shot, best["shooting"]), ("continuation", continued,
@@ -126,8 +133,10 @@ def main() -> None:
           f"({args.harmonics} harmonics, {len(by_continuation.response.omega)} branch points with shooting checks)")
     print(f"brute force: {by_time.periods} mesh periods integrated ({by_time.periods / (2 * args.speeds):.1f} per "
           f"speed), stop tolerance {args.time_tolerance:g}")
-    print(f"speed-up shooting vs brute force:      {best['time'] / best['shooting']:.1f}x")
+    print(f"speed-up shooting vs brute force:      {best['time'] / best['shooting']:.1f}x (best of each; per round "
+          f"{', '.join(f'{r:.1f}x' for r in ratios)})")
     print(f"speed-up continuation vs brute force:  {best['time'] / best['continuation']:.1f}x")
+    print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} (2 cores shared)")
 
 
 if __name__ == "__main__":
