@@ -282,6 +282,24 @@ def test_backlash_law_runs_with_back_side_impacts_and_info_reports_the_gap(capsy
     assert block["back_side_impacts"] >= 1 and any(name.startswith("coast") for name in block["pairs"])
 
 
+def test_info_reports_a_given_backlash_and_says_it_is_given(capsys):
+    """``mesh.backlash`` given: ``gearmj info`` reports that gap (along the line of action, and circular = b / cos 20
+    deg at the standard centre distance), says it is given, and keeps the geometric value beside it."""
+    path = str(model_path("nasa_spur_tip_relief"))
+    info = cli_json(capsys, "info", path, "--set", "mesh.contact=backlash", "--set", "mesh.backlash=0.05 mm")
+    backlash = info["backlash"]
+    circular = (math.pi / 8 - 2 * 0.191) * 0.0254
+    assert backlash["source"] == "given" and backlash["line_of_action_m"] == pytest.approx(5e-5, rel=1e-12)
+    assert backlash["circular_m"] == pytest.approx(5e-5 / math.cos(math.radians(20)), rel=1e-6)
+    assert backlash["geometric_circular_m"] == pytest.approx(circular, rel=1e-6)
+    assert main(["info", path, "--set", "mesh.backlash=0.05 mm"]) == 0
+    line = next(line for line in capsys.readouterr().out.splitlines() if "backlash" in line)
+    assert "0.0500 mm along the line of action (given: mesh.backlash" in line and "0.2554 mm" in line
+    assert main(["info", path]) == 0
+    assert "(from the tooth thicknesses)" in capsys.readouterr().out
+    assert cli_json(capsys, "info", path)["backlash"]["source"] == "tooth thicknesses"
+
+
 @pytest.mark.slow
 def test_backlash_run_that_grows_without_bound_says_so(capsys):
     """The model's limit, reported: II-B at 100 lb-in, 7800 rpm, zeta_m 0.01 with a 5 um gap (far below the

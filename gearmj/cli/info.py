@@ -76,9 +76,7 @@ def info_text(p: dict) -> str:
         "  roll angles (deg):    " + "  ".join(f"{k}={math.degrees(v):.2f}" for k, v in p["roll_angles_rad"].items()),
         f"  operating point            torque {p['operating']['torque_n_m']:.6g} N m, "
         f"speed {p['operating']['speed_rpm']:.6g} rpm",
-        f"  backlash                   {p['backlash']['circular_m'] * 1e3:.4f} mm circular, "
-        f"{p['backlash']['line_of_action_m'] * 1e3:.4f} mm along the line of action (mesh.contact = "
-        f"{p['contact_law']})",
+        f"  backlash                   {backlash_text(p['backlash'])} (mesh.contact = {p['contact_law']})",
     ]
     for label, entry in p["inertia"].items():
         lines.append(f"  {label + ':':7s} mass {entry['mass_kg']:.4g} kg {_origin(entry, 'mass', 'kg')}, "
@@ -91,6 +89,16 @@ def info_text(p: dict) -> str:
             f"  base helix angle           {math.degrees(p['base_helix_angle_rad']):.3f} deg",
         ]
     return "\n".join(lines)
+
+
+def backlash_text(backlash: dict) -> str:
+    """The backlash line: the given one (``mesh.backlash``) with the geometric one beside it, or the geometric one."""
+    used = (f"{backlash['circular_m'] * 1e3:.4f} mm circular, {backlash['line_of_action_m'] * 1e3:.4f} mm along the "
+            "line of action")
+    if backlash["source"] != "given":
+        return f"{used} (from the tooth thicknesses)"
+    return (f"{used} (given: mesh.backlash; from the tooth thicknesses "
+            f"{backlash['geometric_line_of_action_m'] * 1e3:.4f} mm along the line of action)")
 
 
 def _origin(entry: dict, name: str, unit: str) -> str:

@@ -121,7 +121,7 @@ def info_payload(model: GearPair, cycle_points: int = 8) -> dict:
         "operating": {"torque_n_m": model.operating.torque, "speed_rad_per_s": speed,
                       "speed_rpm": speed * 30 / math.pi},
         "inertia": {label: inertia_entry(model, label) for label in ("pinion", "gear")},
-        "backlash": backlash_payload(geom),
+        "backlash": backlash_payload(geom, model.mesh.backlash),
         "contact_law": model.mesh.contact,
     }
     if model.is_helical:
@@ -148,12 +148,19 @@ def inertia_entry(model: GearPair, label: str) -> dict:
             "source": {name: "blank" if name in gear.derived else "given" for name in ("mass", "polar_inertia")}}
 
 
-def backlash_payload(geom: SpurGeometry) -> dict:
-    """The backlash from the tooth thicknesses and centre distance (:func:`gearmj.mesh.flanks.backlash_of`), m."""
+def backlash_payload(geom: SpurGeometry, given: float | None = None) -> dict:
+    """The backlash the model uses (m): ``given`` (``mesh.backlash``, along the line of action; circular = given /
+    cos a_w) or the one from the tooth thicknesses and centre distance (:func:`gearmj.mesh.flanks.backlash_of`),
+    with its ``source`` and the geometric values."""
     from gearmj.mesh.flanks import backlash_of
 
     backlash = backlash_of(geom)
-    return {"circular_m": backlash.circular, "line_of_action_m": backlash.line_of_action}
+    geometric = {"geometric_circular_m": backlash.circular, "geometric_line_of_action_m": backlash.line_of_action}
+    if given is None:
+        return {"circular_m": backlash.circular, "line_of_action_m": backlash.line_of_action,
+                "source": "tooth thicknesses"} | geometric
+    return {"circular_m": given / math.cos(geom.operating_pressure_angle), "line_of_action_m": given,
+            "source": "given"} | geometric
 
 
 def cycle_table(geom: SpurGeometry, speed: float, points: int) -> dict:
@@ -186,7 +193,8 @@ def train_payload(train: GearTrain) -> dict:
                  "contact_ratio": geom.contact_ratio, "mesh_frequency_hz": geom.mesh_frequency(pair.operating.speed),
                  "gear_ratio": geom.gear_ratio, "center_distance_m": geom.center_distance,
                  "pinion_torque_n_m": pair.operating.torque, "line_of_action_angle_rad": mesh.angle,
-                 "mirrored": mesh.mirrored, "cycles_per_period": cycles, "backlash": backlash_payload(geom),
+                 "mirrored": mesh.mirrored, "cycles_per_period": cycles,
+                 "backlash": backlash_payload(geom, pair.mesh.backlash),
                  "contact_law": pair.mesh.contact}
         if pair.is_helical:
             helical = helical_geometry(pair)
