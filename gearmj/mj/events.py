@@ -39,6 +39,8 @@ from gearmj.system import TrainSystem
 
 #: root-finding tolerance on a crossing time, in mesh periods (that of the lumped engine)
 EVENT_TOLERANCE = 1e-12
+#: fewest steps rolled out at once while no contact change is predicted
+MIN_CHUNK = 16
 STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
@@ -96,6 +98,8 @@ class ContactEvents:
         self.nq, self.nv = mj_model.nq, mj_model.nv
         self.state_size = mujoco.mj_stateSize(mj_model, STATE)
         self.located = 0  # contact changes located so far
+        self.spacing = 1 << 30  # steps rolled out while no change is predicted: the last spacing between changes
+        self.last_event, self.stepped = -1, 0  # step of the last located change, steps advanced before this call
 
     @property
     def pairs(self) -> int:
@@ -143,9 +147,11 @@ class ContactEvents:
         change located (module docstring); ``control`` (steps, nu) the actuator controls of each step."""
         steps = control.shape[0]
         out = np.empty((steps, self.state_size))
-        state, done, horizon = np.asarray(start, dtype=float), 0, steps
+        state, done = np.asarray(start, dtype=float), 0
+        predicted: list[int] = []  # steps (from the start) where the last scans saw a contact change ahead
         while done < steps:
-            count = min(steps - done, horizon)
+            ahead = predicted[0] - done + 3 if predicted else self.spacing
+            count = min(steps - done, ahead)
             record = mujoco.rollout.rollout(self.mj_model, self.data, state, control[done:done + count],
                                             nstep=count)[0][0]
             if not np.all(np.isfinite(record[-1])):  # diverged: let the caller report it
@@ -154,17 +160,22 @@ class ContactEvents:
             h, g, path = self.functions(np.vstack([state[None], record]))
             mode = np.where(path[:-1], h[:-1] > 0.0, g[:-1] > 0.0)
             changed = np.flatnonzero((path[1:] & ((h[1:] > 0.0) != mode)).any(axis=1))
+            predicted = [done + int(k) for k in changed] + [p for p in predicted if p >= done + count]
             if not changed.size:
-                out[done:done + count], state, done, horizon = record, record[-1], done + count, steps
+                out[done:done + count], state, done = record, record[-1], done + count
                 continue
             k = int(changed[0])
+            event = self.stepped + done + k
+            if self.last_event >= 0:
+                self.spacing = max(MIN_CHUNK, event - self.last_event)
+            self.last_event = event
             out[done:done + k] = record[:k]
-            before = record[k - 1] if k else state
             self.data.ctrl[:] = control[done + k]
-            state = self._located_step(before, mode[k])
+            state = self._located_step(record[k - 1] if k else state, mode[k])
             out[done + k] = state
             done += k + 1
-            horizon = int(changed[1]) - k + 3 if changed.size > 1 else steps
+            predicted = [p for p in predicted if p >= done]
+        self.stepped += steps
         mujoco.mj_setState(self.mj_model, self.data, state, STATE)
         return out
 
