@@ -23,6 +23,8 @@ from gearmj.nonlinear.integrate import ContactRun, integrate, period_map
 from gearmj.nonlinear.system import ContactSystem
 
 STABLE, UNSTABLE, PERIOD_DOUBLED, APERIODIC = "stable", "unstable", "period-doubled", "aperiodic"
+#: periods a transient's new contact pattern must hold before Newton is tried on it (:func:`settle`)
+PATTERN_PERIODS = 10
 
 
 @dataclass(frozen=True)
@@ -96,15 +98,17 @@ def shoot(system: ContactSystem, guess: np.ndarray, steps: int, periods: int = 1
         except np.linalg.LinAlgError:
             break
         scale = 1.0
-        for _ in range(8):
+        for halving in range(8):  # the full step with the variations, shorter ones first without (cheaper)
             trial = z + scale * step
-            trial_map = period_map(system, trial, steps, periods, record=True)
+            trial_map = period_map(system, trial, steps, periods, variational=halving == 0, record=halving == 0)
             trial_error = residual_norm(system, trial, trial_map.state - trial)
             if np.isfinite(trial_error) and trial_error < error:
                 break
             scale *= 0.5
         else:
             break
+        if trial_map.monodromy is None:
+            trial_map = period_map(system, trial, steps, periods, record=True)
         z, mapped, error = trial, trial_map, trial_error
         end, phi = mapped.state, mapped.monodromy
         defect = end - z
@@ -130,13 +134,23 @@ def finite_difference_monodromy(system: ContactSystem, state: np.ndarray, steps:
 
 
 def settle(system: ContactSystem, state: np.ndarray, steps: int, max_periods: int = 400, chunk: int = 10,
-           tolerance: float = 1e-3) -> tuple[np.ndarray, int]:
+           tolerance: float = 1e-3, switch: int = 0) -> tuple[np.ndarray, int]:
     """Integrate from ``state`` in chunks of periods until the period-to-period change is below ``tolerance``
-    (relative): the start for a Newton shooting after a jump. Returns (state, periods run)."""
+    (relative): the start for a Newton shooting after a jump. With ``switch`` > 0, stop as well once the number of
+    contact changes per period differs from the first period's and has stayed the same for ``switch`` periods:
+    the transient has reached the contact pattern of its new orbit, where the period map is smooth again and
+    Newton converges (He II-B, 6 DOF: 40 periods after the jumps instead of 160-180). Returns (state, periods run)."""
     z = np.asarray(state, dtype=float)
-    done = 0
+    done, counts = 0, []
     while done < max_periods:
         run = integrate(system, z, chunk, steps, stride=steps)
+        if switch:
+            counts += np.bincount(np.minimum(run.events.time // system.period, chunk - 1).astype(int),
+                                  minlength=chunk).tolist()
+            for end in range(max(done + 1, switch + 1), done + chunk + 1):
+                recent = counts[end - switch:end]
+                if len(set(recent)) == 1 and recent[0] != counts[0]:
+                    return np.concatenate([run.q[end - done], run.q_rate[end - done]]), end
         z = run.final_state
         done += chunk
         if residual_norm(system, z, z - np.concatenate([run.q[-2], run.q_rate[-2]])) < tolerance:
@@ -148,15 +162,16 @@ def attractor(system: ContactSystem, start: np.ndarray, steps: int, tolerance: f
               guess: np.ndarray | None = None, accept: float = 0.0) -> PeriodicOrbit:
     """The periodic attractor reached from ``start``: Newton from ``guess`` (default ``start``; a sweep passes the
     extrapolation of the previous orbits, and ``accept`` for :func:`shoot`); if it fails or lands on an unstable
-    orbit (past a fold: the jump), integrate until the transient has settled -- to tighter and tighter
+    orbit (past a fold: the jump), integrate until the transient has settled -- first until its contact pattern has
+    switched and held for ``PATTERN_PERIODS`` periods (or its change fell below 1e-4), then to tighter and tighter
     period-to-period changes, since the drift past a fold is slow -- and shoot again, over two periods when the
     orbit is flip-unstable (the period-doubled branch). A run that never settles is ``aperiodic``."""
     orbit = shoot(system, start if guess is None else guess, steps, tolerance=tolerance, accept=accept)
     if orbit.stable:
         return orbit
     z = np.asarray(start, dtype=float)
-    for change in (1e-3, 1e-4, 1e-5, 1e-6):
-        z, _ = settle(system, z, steps, tolerance=change)
+    for change, switch in ((1e-4, PATTERN_PERIODS), (1e-4, 0), (1e-5, 0), (1e-6, 0)):
+        z, _ = settle(system, z, steps, tolerance=change, switch=switch)
         orbit = shoot(system, z, steps, tolerance=tolerance)
         if orbit.stable:
             return orbit
