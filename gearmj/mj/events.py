@@ -16,10 +16,10 @@ such a run so that every contact change is located, as the lumped engine's event
    to 1e-12 of a mesh period, the state advanced to the bracket end just past it, the pair's mode flipped
    (simultaneous crossings flipped together) and the rest of the step taken in the new mode (several crossings
    in one step in time order);
-3. the rollout resumes; after an event it first rolls out only up to a few steps past the next change the scan
-   predicted, so little work is thrown away.
+3. the rollout resumes, first only up to a few steps past the next change a scan predicted (or, with none
+   predicted, the last spacing between changes), so little of it is thrown away.
 
-Only runs with a contact law take this path (the linear law keeps the plain rollout, bit for bit). A systems with
+Only runs with a contact law take this path (the linear law keeps the plain rollout, bit for bit). A system with
 planetary sets (its meshes read mapped coordinates) is stepped with the stateless rule. Limitation (as in the
 lumped engine): a grazing contact that opens and closes within one step is not seen.
 """

@@ -134,11 +134,12 @@ def extrapolate(history: list[tuple[float, np.ndarray]], value: float) -> np.nda
 
 
 def _smooth(branch: Branch) -> bool:
-    """The last two orbits are stable period-1 orbits on one branch (no jump between them)."""
+    """The last two orbits are stable period-1 orbits on one branch: no jump between them, i.e. their state norms
+    within 20 % (the state at t = 0 of a large orbit may turn fast with the value, its size does not)."""
     if branch.stability[-1] != STABLE or branch.stability[-2] != STABLE:
         return False
-    a, b = branch.states[-1], branch.states[-2]
-    return bool(np.linalg.norm(a - b) <= 0.2 * max(np.linalg.norm(a), 1e-300))
+    a, b = (float(np.linalg.norm(z)) for z in branch.states[-2:])
+    return bool(abs(a - b) <= 0.2 * max(a, b, 1e-300))
 
 
 def _append(branch: Branch, system, value, orbit: PeriodicOrbit, steps, orders, outputs, periods_run=0):

@@ -97,8 +97,7 @@ class ContactSystem:
     def with_period(self, period: float) -> ContactSystem:
         """The same system at another period (speed): positions, not times (the kernel arrays carry over)."""
         other = dataclasses.replace(self, period=float(period))
-        if "arrays" in self.__dict__:
-            other.__dict__["arrays"] = self.__dict__["arrays"]
+        other.__dict__["arrays"] = self.arrays
         return other
 
     def with_force(self, force: np.ndarray) -> ContactSystem:

@@ -6,7 +6,8 @@ compiled call, stopped when the extrapolated period-to-period change is below a 
 Accuracy: the RMS of the DTE at every speed of both sweeps against a reference (shooting with twice the steps
 and tolerance 1e-12); the values adjacent to a jump are compared only when both land on the same branch (a
 method that jumps one speed earlier is reported in its jump speeds instead). Timing: interleaved pairs (each
-method once per round, rounds repeated), the best round of each printed.
+method once per round, rounds repeated), the best round of each printed, in wall-clock time and in the process's
+CPU time (the machine is shared: the CPU time is the less load-dependent measure), with the load average.
 
     python tests/benchmarks/bench_contact_sweep.py [--dof 1|6] [--speeds 200] [--rounds 2]
 """
@@ -101,14 +102,16 @@ def main() -> None:
     for method in (by_shooting, by_time, by_continuation):       # compile and warm outside the clock
         method()
     best = {name: math.inf for name in ("shooting", "time", "continuation")}
-    ratios = []
+    best_cpu = dict(best)
+    ratios, cpu_ratios = [], []
     for round_ in range(args.rounds):
-        seconds = {}
+        seconds, cpu = {}, {}
         for name, method in (("shooting", by_shooting), ("time", by_time), ("continuation", by_continuation)):
-            began = time.perf_counter()
+            began, began_cpu = time.perf_counter(), time.process_time()
             result = method()
-            seconds[name] = time.perf_counter() - began
+            seconds[name], cpu[name] = time.perf_counter() - began, time.process_time() - began_cpu
             best[name] = min(best[name], seconds[name])
+            best_cpu[name] = min(best_cpu[name], cpu[name])
             if name == "shooting":
                 shot = result
             elif name == "time":
@@ -116,8 +119,10 @@ def main() -> None:
             else:
                 continued = result
         ratios.append(seconds["time"] / seconds["shooting"])
-        print(f"round {round_ + 1}: shooting {seconds['shooting']:.3f} s, brute force {seconds['time']:.3f} s, "
-              f"continuation {seconds['continuation']:.3f} s; shooting speed-up {ratios[-1]:.1f}x; "
+        cpu_ratios.append(cpu["time"] / cpu["shooting"])
+        print(f"round {round_ + 1}: shooting {seconds['shooting']:.3f} s (CPU {cpu['shooting']:.3f} s), brute force "
+              f"{seconds['time']:.3f} s (CPU {cpu['time']:.3f} s), continuation {seconds['continuation']:.3f} s; "
+              f"shooting speed-up {ratios[-1]:.1f}x wall, {cpu_ratios[-1]:.1f}x CPU; "
               f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
     print(f"He Example II-B, {args.dof} DOF, {args.torque}, zeta_m {args.zeta}, unilateral contact; "
           f"{args.speeds} speeds {low:g}-{high:g} rpm up and down; RK4 {args.steps} steps per mesh cycle")
@@ -133,8 +138,9 @@ def main() -> None:
           f"({args.harmonics} harmonics, {len(by_continuation.response.omega)} branch points with shooting checks)")
     print(f"brute force: {by_time.periods} mesh periods integrated ({by_time.periods / (2 * args.speeds):.1f} per "
           f"speed), stop tolerance {args.time_tolerance:g}")
-    print(f"speed-up shooting vs brute force:      {best['time'] / best['shooting']:.1f}x (best of each; per round "
-          f"{', '.join(f'{r:.1f}x' for r in ratios)})")
+    print(f"speed-up shooting vs brute force:      {best['time'] / best['shooting']:.1f}x wall, "
+          f"{best_cpu['time'] / best_cpu['shooting']:.1f}x CPU (best of each; per round "
+          f"{', '.join(f'{r:.1f}x' for r in ratios)} wall, {', '.join(f'{r:.1f}x' for r in cpu_ratios)} CPU)")
     print(f"speed-up continuation vs brute force:  {best['time'] / best['continuation']:.1f}x")
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} (2 cores shared)")
 
