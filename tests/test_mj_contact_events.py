@@ -5,8 +5,9 @@ Example II-A with per-pair stiffness ramps that keep the combined stiffness cons
 no friction, so m_e delta'' + N = T_p / r_bp with N = k delta + c delta' while delta > 0 and N > 0 -- released
 with the teeth apart: MuJoCo against the exact piecewise solution (closed form in each mode, crossings of
 min(k x, k x + c x') by Brent's method). The located run converges at fourth order; the stateless callback, which
-smears each contact change over its step, at first order. The II-B consistency check against the lumped engine is
-in test_contact_engines.
+smears each contact change over its step, at first order; the lumped engine's contact system of the same pair
+reproduces the same solution at fourth order too. The II-B consistency check of the two engines is in
+test_contact_engines.
 """
 
 from __future__ import annotations
@@ -85,6 +86,18 @@ def stop_system(tmp_path_factory):
     return compile_system(train_from_pair(model), 1)
 
 
+def stop_parameters(system) -> tuple[float, float, float, float]:
+    """(m_e, c, F, gap) of the stop: m_e = 1 / (r_bp^2 / J_p + r_bg^2 / J_g) (He 2.19), c = c_i / k_i * k, F = T_p / r_bp,
+    and the start 3 static deflections apart."""
+    mesh = system.meshes[0]
+    tables = mesh.cycle.tables
+    assert np.allclose(tables[0].sum(axis=0), STIFFNESS, rtol=1e-14) and not np.any(tables[2]) and not np.any(tables[5])
+    j_p, j_g = system.mass
+    mass = 1.0 / (mesh.pinion_radius ** 2 / j_p + mesh.gear_radius ** 2 / j_g)
+    force = float(system.lumped_loads[0]) / mesh.pinion_radius
+    return mass, float(tables[1].max() / tables[0].max()) * STIFFNESS, force, 3.0 * force / STIFFNESS
+
+
 def test_mujoco_reproduces_the_exact_kelvin_voigt_stop_at_fourth_order(stop_system):
     """Independent: released 3 static deflections apart, the teeth impact, rebound and re-impact (7 contact changes
     in 6 mesh cycles); the located MuJoCo run converges to the exact solution at fourth order (measured ratios 13.1
@@ -93,14 +106,8 @@ def test_mujoco_reproduces_the_exact_kelvin_voigt_stop_at_fourth_order(stop_syst
 
     system = stop_system
     mesh = system.meshes[0]
-    tables = mesh.cycle.tables
-    assert np.allclose(tables[0].sum(axis=0), STIFFNESS, rtol=1e-14) and not np.any(tables[2]) and not np.any(tables[5])
-    r_bp, r_bg = mesh.pinion_radius, mesh.gear_radius
-    j_p, j_g = system.mass
-    mass = 1.0 / (r_bp ** 2 / j_p + r_bg ** 2 / j_g)            # m_e, He 2.19
-    damping = float(tables[1].max() / tables[0].max()) * STIFFNESS
-    force = float(system.lumped_loads[0]) / r_bp                # T_p / r_bp
-    gap = 3.0 * force / STIFFNESS
+    r_bp = mesh.pinion_radius
+    mass, damping, force, gap = stop_parameters(system)
     errors = {}
     for steps in (128, 256, 512):
         for locate in (True, False):
@@ -119,3 +126,22 @@ def test_mujoco_reproduces_the_exact_kelvin_voigt_stop_at_fourth_order(stop_syst
     assert located[2] < 1e-6
     assert located[0] / located[1] > 11 and located[1] / located[2] > 12     # fourth order: 2^4
     assert smeared[2] > 1000 * located[2] and max(smeared[0] / smeared[1], smeared[1] / smeared[2]) < 2.5
+
+
+def test_lumped_contact_system_reproduces_the_same_exact_stop(stop_system):
+    """Independent: the lumped engine's event-located contact system of the same gear pair against the same exact
+    solution, fourth order (measured 4.0e-5, 3.0e-6, 2.1e-7 of the gap: the same as MuJoCo's, both engines taking
+    the same RK4 steps with the same law)."""
+    from gearmj.nonlinear.gear import system_contact_model
+    from gearmj.nonlinear.integrate import integrate
+
+    gear = system_contact_model(stop_system)
+    mesh = stop_system.meshes[0]
+    mass, damping, force, gap = stop_parameters(stop_system)
+    start = np.linalg.lstsq(gear.expansion, np.array([-gap / mesh.pinion_radius, 0.0]), rcond=None)[0]
+    errors = []
+    for steps in (128, 256, 512):
+        run = integrate(gear.system, np.concatenate([start, np.zeros_like(start)]), 6, steps)
+        exact, _ = exact_stop(mass, STIFFNESS, damping, force, -gap, 0.0, run.time)
+        errors.append(float(np.abs(gear.system.output("dte_m", run.q, run.q_rate) - exact).max()) / gap)
+    assert errors[2] < 1e-6 and errors[0] / errors[1] > 11 and errors[1] / errors[2] > 12
