@@ -6,7 +6,8 @@ attractor over the common period by nonsmooth shooting from the static deflectio
 saltation matrices; a period-doubled orbit over two periods), ``time`` integrates ``cycles`` cycles of the first
 mesh and analyses the last half; the contact statistics count the located events. Any other system (no common
 period, a speed-holding motor, the 12-DOF helical law) is integrated in time by the compiled kernel with the law
-evaluated at every RK4 stage -- contact changes smeared over a step, as in MuJoCo -- and says so.
+evaluated at every RK4 stage -- contact changes smeared over a step (MuJoCo locates them, :mod:`gearmj.mj.events`) --
+and says so.
 """
 
 from __future__ import annotations
