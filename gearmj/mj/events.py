@@ -205,6 +205,10 @@ class ContactEvents:
                 flip[wrong[int(np.argmin(crossings))]] = True
                 modes = np.where(flip, ~modes, modes)
                 self.located += int(flip.sum())
+            else:  # more crossings than the bound (chattering): the rest of the step in the modes reached
+                if self.timestep - elapsed > 0.0:
+                    self._hold(modes)
+                    state = self._substep(state, self.timestep - elapsed)
         finally:
             self._hold(None)
             self.mj_model.opt.timestep = self.timestep
