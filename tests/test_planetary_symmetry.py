@@ -6,10 +6,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from gearmj.lumped.kernel import kernel_system
 from gearmj.lumped.orbit import periodic_orbit
-from gearmj.lumped.symmetry import cyclic_orbit, cyclic_symmetry
+from gearmj.lumped import symmetry as symmetry_module
+from gearmj.lumped.magnus import _exponentials, magnus_map
+from gearmj.lumped.orbit import state_basis
+from gearmj.lumped.symmetry import _columns, cyclic_orbit, cyclic_symmetry
 from gearmj.model.loader import load_train
 from gearmj.system import compile_system, reduction
 
@@ -24,7 +28,7 @@ def test_cyclic_shooting_reproduces_the_full_period(overrides, step):
     system = compile_system(load_train(MODELS / "planetary_set.toml", overrides))
     symmetry = cyclic_symmetry(system)
     assert symmetry.step == step
-    symmetric = cyclic_orbit(system, 512, symmetry)
+    symmetric = cyclic_orbit(system, 512, symmetry, preconditioned=False)
     full = periodic_orbit(kernel_system(system), reduction(system), 512, system.period.period)
     scale = np.abs(full.trajectory.q).max()
     assert np.abs(symmetric.trajectory.q - full.trajectory.q).max() < 1e-10 * scale
@@ -39,16 +43,40 @@ def test_cyclic_shooting_reproduces_the_full_period(overrides, step):
 
 
 @pytest.mark.parametrize("overrides", [SEQUENTIAL, ["stiffness.positions=64"]])
-def test_chord_iteration_converges_on_the_fine_orbit(overrides):
-    """Consistency (a second route to the same fixed point): with the Jacobian at 4 times the step the chord
-    iteration lands on the orbit of the fine steps to 1e-10 (the coarse map's error never enters it); the largest
-    multiplier of the coarse map is within 5e-5 (measured 1.2e-5 in phase, 3e-7 sequential: 512 steps per cycle
-    are 4.5 coarse steps per period of the highest mode); a coarsening that makes the coarse RK4 map unstable (64
-    here) falls back to the exact columns."""
+def test_preconditioned_krylov_lands_on_the_kernel_orbit(overrides, monkeypatch):
+    """Consistency (a second route to the same fixed point): GMRES preconditioned with the Magnus map lands on the
+    orbit of the kernel's RK4 steps that the exact homogeneous columns give, to 1e-8 (KRYLOV_TOLERANCE 1e-9 on the
+    residual); its multipliers are the Magnus map's, within 1e-4 of RK4's at 512 steps per cycle. A GMRES that
+    cannot converge (no iterations allowed) falls back to the exact columns."""
     system = compile_system(load_train(MODELS / "planetary_set.toml", overrides))
-    exact = cyclic_orbit(system, 512)
-    for coarsening, multipliers in ((4, 5e-5), (64, 1e-12)):
-        chord = cyclic_orbit(system, 512, coarsening=coarsening)
-        for a, b in ((chord.trajectory.q, exact.trajectory.q), (chord.trajectory.q_rate, exact.trajectory.q_rate)):
-            assert np.abs(a - b).max() < 1e-10 * np.abs(b).max()
-        assert np.abs(np.abs(chord.multipliers).max() - np.abs(exact.multipliers).max()) < multipliers
+    exact = cyclic_orbit(system, 512, preconditioned=False)
+    krylov = cyclic_orbit(system, 512)
+    for a, b in ((krylov.trajectory.q, exact.trajectory.q), (krylov.trajectory.q_rate, exact.trajectory.q_rate)):
+        assert np.abs(a - b).max() < 1e-8 * np.abs(b).max()
+    assert abs(np.abs(krylov.multipliers).max() - np.abs(exact.multipliers).max()) < 1e-4
+    monkeypatch.setattr(symmetry_module, "KRYLOV_ITERATIONS", 0)
+    fallback = cyclic_orbit(system, 512)
+    assert np.abs(fallback.trajectory.q - exact.trajectory.q).max() < 1e-12 * np.abs(exact.trajectory.q).max()
+
+
+def test_magnus_map_converges_at_fourth_order():
+    """Numerics against theory: with the pieces on the table cells (coefficients linear in time inside a piece)
+    the fourth-order Magnus map's error falls as h^4 when the pieces are halved -- measured against the kernel's RK4
+    columns at a quarter of the step (their own error ~1e-9 here), error ratios 16 +- 40 %; and the single-precision
+    exponentials agree with scipy's expm to 3e-5 (1e-12 in double precision)."""
+    system = compile_system(load_train(MODELS / "planetary_set.toml", SEQUENTIAL))
+    basis = reduction(system)
+    length = system.period.period / 4
+    kernel = kernel_system(system)
+    expand, project = state_basis(basis)
+    steps = 64 * 16
+    reference = project @ _columns(kernel, expand, steps, length / steps)[:, :-1]
+    errors = [np.abs(magnus_map(system, basis, 0.0, length, pieces)[0] - reference).max() for pieces in (16, 32, 64)]
+    ratios = [errors[0] / errors[1], errors[1] / errors[2]]
+    assert all(16 * 0.6 < r < 16 * 1.4 for r in ratios), (errors, ratios)
+    rng = np.random.default_rng(5)
+    stack = rng.standard_normal((3, 12, 12)) * np.array([0.1, 1.0, 3.0])[:, None, None]
+    for dtype, tolerance in ((np.float64, 1e-12), (np.float32, 3e-5)):  # one scaling for the stack: 7 squarings here
+        for a, b in zip(_exponentials(stack.astype(dtype)), stack):
+            exact = scipy.linalg.expm(b)
+            assert np.abs(a - exact).max() < tolerance * np.abs(exact).max()

@@ -147,11 +147,11 @@ def steady_state(system: TrainSystem, steps: int, integrator: str = "rk4", perio
         return SteadyState(_physical(steady.trajectory, basis), steady.multipliers)
     if system.planetary and integrator == "rk4" and system.period.repeats == 1:
         # a sequentially phased set (no errors repeating over a longer period): shoot over T / N (gearmj.lumped.symmetry)
-        from gearmj.lumped.symmetry import CHORD_COARSENING, cyclic_orbit, cyclic_symmetry
+        from gearmj.lumped.symmetry import cyclic_orbit, cyclic_symmetry
 
         symmetry = cyclic_symmetry(system)
         if symmetry is not None and symmetry.step and steps % symmetry.planets == 0:
-            return cyclic_orbit(system, steps, symmetry, CHORD_COARSENING)
+            return cyclic_orbit(system, steps, symmetry)
     from gearmj.lumped.kernel import kernel_system
 
     return periodic_orbit(kernel_system(system), basis, steps, system.period.period, integrator, system.period.repeats)

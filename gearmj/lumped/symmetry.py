@@ -11,11 +11,14 @@ planet and turning the central members' translations by 2 pi / N in the carrier 
 * In phase (k = 0): x(t) = S x(t), the response lies in the symmetric subspace Fix(S); shooting there takes
   2 dim Fix + 1 columns instead of 2 n + 1 (about 1/N), and gives the multipliers of that subspace only.
 
-* Chord iteration (optional, ``coarsening`` c): the columns dominate the cost (2 n_r of them against one for the
-  orbit). Integrated at c times the step they give an approximate Jacobian Phi_c of the boundary condition; the
-  chord (simplified Newton) iteration a <- a + (P - Phi_c)^-1 r, with r the residual of one fine run of the orbit,
-  converges linearly at |(P - Phi_c)^-1 (Phi - Phi_c)| (about c^4 times the RK4 error over the damping margin) on
-  the fixed point of the fine map: the orbit is that of the fine steps; only the multipliers are the coarse map's.
+* Preconditioned Krylov solve (the engine's path for a linear law): the boundary condition is affine in the
+  unknowns a, R(a) = (Phi - P) a + p, and the 2 n_r homogeneous columns of the exact Phi would cost 2 n_r runs over
+  the interval. Instead the fourth-order Magnus map of :mod:`gearmj.lumped.magnus` (a few dozen 41 x 41
+  exponentials) gives Phi_M, p_M; a_0 = (P - Phi_M)^-1 p_M is within 1e-5 to 1e-1 of the solution, and GMRES on
+  R(a) = 0 right-preconditioned by (P - Phi_M)^-1 (Saad & Schultz 1986) needs one kernel run of the interval per
+  iteration, typically 1 to 3. The runs are stored: the response is linear, so the orbit is the first (forced) run
+  plus the GMRES combination of the homogeneous ones -- no final run. The orbit is that of the kernel's RK4 steps to
+  :data:`KRYLOV_TOLERANCE`; the multipliers are the Magnus map's (closer to the exact ones than RK4's).
 
 The kernel (:mod:`gearmj.lumped.kernel`) integrates, the reduced coordinates are those of
 :mod:`gearmj.lumped.orbit` (S commutes with the reduction: it keeps the rigid rotation and the mass).
@@ -29,8 +32,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from gearmj.blas import single_blas_thread
 from gearmj.lumped.integrate import Trajectory
 from gearmj.lumped.kernel import kernel_system, propagate
+from gearmj.lumped.magnus import linear_law, magnus_map, magnus_pieces
 from gearmj.lumped.orbit import state_basis
 from gearmj.lumped.shooting import SteadyState
 from gearmj.planetary.lumped import CENTRAL
@@ -74,23 +79,20 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
     return CyclicSymmetry(turn, count, round(gamma * count) % count)
 
 
-#: relative residual |w(T/N) - S^j w(0)| / |w| at which the chord iteration stops, and its iteration limit
-CHORD_TOLERANCE, CHORD_ITERATIONS = 1e-11, 12
-#: the engine's Jacobian step over the orbit's (tests/benchmarks/bench_planetary_train_shooting.py: 4 gives the
-#: multipliers to 3e-8 at 10 coarse steps per period of the highest natural frequency, 1e-5 at 4.5)
-CHORD_COARSENING = 4
+#: relative residual |w(T/N) - S^j w(0)| / |w| at which the Krylov iteration stops, and its iteration limit
+KRYLOV_TOLERANCE, KRYLOV_ITERATIONS = 1e-9, 12
 
 
-def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | None = None, coarsening: int = 1
+@single_blas_thread
+def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | None = None, preconditioned: bool = True
                  ) -> SteadyState:
     """The periodic response over one period at ``steps`` RK4 steps (+ 1 states, physical coordinates), by shooting
     with the cyclic symmetry (module docstring); ``steps`` a multiple of N. The multipliers are complete for
     sequential phasing and those of the symmetric subspace in phase.
 
-    ``coarsening`` c > 1: the Jacobian (the homogeneous columns) is integrated at c times the step, and a chord
-    iteration with it converges on the fixed point of the fine map (each iteration one fine run of the orbit), so the
-    orbit is that of ``steps`` steps to :data:`CHORD_TOLERANCE`; the multipliers are then those of the coarse map.
-    Falls back to c = 1 when c does not divide the steps, the coarse map is unstable or the iteration stalls."""
+    ``preconditioned`` (and a linear law, an undamped rigid rotation): the boundary condition is solved by GMRES
+    preconditioned with the Magnus map, the multipliers are the Magnus map's; else (or when GMRES stalls) by the
+    exact homogeneous columns of the kernel's map."""
     symmetry = cyclic_symmetry(system) if symmetry is None else symmetry
     if symmetry is None:
         raise ValueError("the system has no cyclic symmetry (one planetary set, equally spaced planets)")
@@ -104,12 +106,22 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
     turn_r = project @ state_turn @ expand
     if symmetry.step == 0:   # in phase: x(t) = S x(t), shoot over T in the symmetric subspace
         fixed = scipy.linalg.null_space(turn_r - np.eye(len(turn_r)), rcond=1e-10)
-        shot = _chord_orbit(kernel, expand @ fixed, fixed.T @ project, np.eye(fixed.shape[1]), steps, h, coarsening)
-        states, multipliers = shot.states, np.linalg.eigvals(shot.jacobian)
+        problem = _Boundary(expand @ fixed, fixed.T @ project, np.eye(fixed.shape[1]), steps, h)
     else:                    # sequential: x(t + T/N) = S^j x(t), shoot over T/N
         j = pow(symmetry.step, -1, count)
-        power = np.linalg.matrix_power(turn_r, j)
-        shot = _chord_orbit(kernel, expand, project, power, steps // count, h, coarsening)
+        fixed, power = None, np.linalg.matrix_power(turn_r, j)
+        problem = _Boundary(expand, project, power, steps // count, h)
+    shot = None
+    if preconditioned and linear_law(system) and not basis.damped:
+        length = problem.steps * h
+        phi, particular = magnus_map(system, basis, 0.0, length, magnus_pieces(system, length, h))
+        if fixed is not None:
+            phi, particular = fixed.T @ phi @ fixed, fixed.T @ particular
+        shot = _krylov_orbit(kernel, problem, phi, particular)
+    shot = shot or _exact_orbit(kernel, problem)
+    if symmetry.step == 0:
+        states, multipliers = shot.states, np.linalg.eigvals(shot.jacobian)
+    else:
         turn_j = np.linalg.matrix_power(state_turn, j)
         pieces, current = [shot.states[:-1]], shot.states[:-1]
         for _ in range(count - 1):
@@ -122,37 +134,69 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
 
 
 @dataclass(frozen=True)
+class _Boundary:
+    """left z(steps h) = target a for the start z(0) = columns a of the unknowns a (the forced response)."""
+
+    columns: np.ndarray     # (2n, m)
+    left: np.ndarray        # (m, 2n)
+    target: np.ndarray      # (m, m)
+    steps: int
+    h: float
+
+
+@dataclass(frozen=True)
 class _Shot:
-    states: np.ndarray      # (steps + 1, 2n) the orbit over the shooting interval, fine steps
-    jacobian: np.ndarray    # (m, m) the (coarse) map of the unknowns over the interval
+    states: np.ndarray      # (steps + 1, 2n) the orbit over the shooting interval
+    jacobian: np.ndarray    # (m, m) the (approximate) map of the unknowns over the interval
 
 
-def _chord_orbit(kernel, columns: np.ndarray, left: np.ndarray, target: np.ndarray, steps: int, h: float,
-                 coarsening: int) -> _Shot:
-    """The unknowns a of the boundary condition left z(steps h) = target a for z(0) = columns a: the Jacobian
-    Phi = left Z(coarse) and the particular part from the columns at c h, then the chord iteration
-    a <- a + (target - Phi)^-1 r on the fine residual r (:func:`cyclic_orbit`)."""
-    c = coarsening if coarsening > 1 and steps % coarsening == 0 else 1
-    end = _columns(kernel, columns, steps // c, h * c)
-    jacobian = left @ end[:, :-1]
-    if c > 1 and np.abs(np.linalg.eigvals(jacobian)).max() >= 1.0:
-        return _chord_orbit(kernel, columns, left, target, steps, h, 1)
-    factors = scipy.linalg.lu_factor(target - jacobian)
-    unknowns = scipy.linalg.lu_solve(factors, left @ end[:, -1])
-    previous = np.inf
-    for _ in range(CHORD_ITERATIONS):
-        states = propagate(kernel, (columns @ unknowns)[None, :], np.ones(1), steps, h, 0.0, 1)[:, 0]
-        residual = left @ states[-1] - target @ unknowns
-        size = np.linalg.norm(residual)
-        if c == 1 or size <= CHORD_TOLERANCE * np.linalg.norm(unknowns):
-            return _Shot(states, jacobian)
-        if size > 0.5 * previous:
-            break
-        previous = size
-        unknowns = unknowns + scipy.linalg.lu_solve(factors, residual)
-    return _chord_orbit(kernel, columns, left, target, steps, h, 1)
+def _run(kernel, problem: _Boundary, unknowns: np.ndarray, forced: float) -> np.ndarray:
+    """(steps + 1, 2n): the states from z(0) = columns a, forced or homogeneous."""
+    return propagate(kernel, (problem.columns @ unknowns)[None, :], np.full(1, forced), problem.steps, problem.h,
+                     0.0, 1)[:, 0]
 
 
+def _krylov_orbit(kernel, problem: _Boundary, jacobian: np.ndarray, particular: np.ndarray) -> _Shot | None:
+    """GMRES on R(a) = left z(a) - target a = 0 right-preconditioned by (target - jacobian)^-1, starting from the
+    approximate solution (module docstring); None when it stalls."""
+    factors = scipy.linalg.lu_factor(problem.target - jacobian)
+    unknowns = scipy.linalg.lu_solve(factors, particular)
+    states = _run(kernel, problem, unknowns, 1.0)
+    residual = problem.left @ states[-1] - problem.target @ unknowns
+    tolerance = KRYLOV_TOLERANCE * np.linalg.norm(unknowns)
+    beta = np.linalg.norm(residual)
+    if not np.isfinite(beta):
+        return None
+    basis, directions, runs = [-residual / beta], [], []
+    hessenberg = np.zeros((KRYLOV_ITERATIONS + 1, KRYLOV_ITERATIONS))
+    size, k = beta, 0
+    while size > tolerance and k < KRYLOV_ITERATIONS:
+        directions.append(scipy.linalg.lu_solve(factors, basis[k]))
+        runs.append(_run(kernel, problem, directions[k], 0.0))
+        image = problem.left @ runs[k][-1] - problem.target @ directions[k]
+        for i in range(k + 1):  # modified Gram-Schmidt
+            hessenberg[i, k] = image @ basis[i]
+            image = image - hessenberg[i, k] * basis[i]
+        hessenberg[k + 1, k] = np.linalg.norm(image)
+        basis.append(image / hessenberg[k + 1, k] if hessenberg[k + 1, k] > 0 else image)
+        k += 1
+        rhs = np.zeros(k + 1)
+        rhs[0] = beta
+        weights, *_ = np.linalg.lstsq(hessenberg[:k + 1, :k], rhs, rcond=None)
+        size = np.linalg.norm(rhs - hessenberg[:k + 1, :k] @ weights)
+    if size > tolerance:
+        return None
+    for weight, run in zip(weights if k else (), runs):
+        states = states + weight * run
+    return _Shot(states, jacobian)
+
+
+def _exact_orbit(kernel, problem: _Boundary) -> _Shot:
+    """The exact homogeneous columns and the particular part of the kernel's map, one solve, one run of the orbit."""
+    end = _columns(kernel, problem.columns, problem.steps, problem.h)
+    jacobian = problem.left @ end[:, :-1]
+    unknowns = np.linalg.solve(problem.target - jacobian, problem.left @ end[:, -1])
+    return _Shot(_run(kernel, problem, unknowns, 1.0), jacobian)
 def _columns(kernel, columns: np.ndarray, steps: int, h: float) -> np.ndarray:
     """(2n, m + 1): the homogeneous columns and one forced column from zero, after ``steps`` steps."""
     starts = np.vstack([columns.T, np.zeros((1, columns.shape[0]))])

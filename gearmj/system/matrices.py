@@ -34,19 +34,26 @@ def constant_matrices(system: TrainSystem) -> tuple[np.ndarray, np.ndarray]:
 def node_matrices(mesh: SystemMesh, size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(K, C, F) of one mesh at its table nodes on the train's coordinates: (P, n, n), (P, n, n), (P, n)."""
     if mesh.kind == "spur":
-        tables = mesh.tables
-        directions = load_directions(tables, mesh.pinion_radius, mesh.gear_radius)  # (6, pairs, P)
-        g = np.array([mesh.pinion_radius, -mesh.gear_radius, 1.0, -1.0, 0.0, 0.0])
-        k, c = tables[STIFFNESS], tables[DAMPING]
-        excitation = k * tables[ERROR] + c * tables[ERROR_SLOPE] * mesh.roll_speed
-        local = (-(directions * k).sum(axis=1).T[:, :, None] * g, -(directions * c).sum(axis=1).T[:, :, None] * g,
-                 -(directions * excitation).sum(axis=1).T)
+        stiffness, damping, force, g = spur_node_loads(mesh)
+        local = (stiffness[:, :, None] * g, damping[:, :, None] * g, force)
     else:
         samples = mesh.helical.stiffness.shape[0]
         local = (mesh.helical.stiffness, mesh.helical.damping, np.zeros((samples, 12)))  # loads -(K q + C q')
     select = np.zeros((mesh.rows, size))
     select[:, list(mesh.indices)] = mesh.selection
     return select.T @ local[0] @ select, select.T @ local[1] @ select, local[2] @ select
+
+
+def spur_node_loads(mesh: SystemMesh) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A spur mesh's law at its table nodes in its six mesh coordinates, of rank one: K_j = -sum_i k_i d_i g^T is
+    ``stiffness[j]`` g^T, C_j ``damping[j]`` g^T, F_j ``force[j]`` ((P, 6) each) and g the row of delta (6,)."""
+    tables = mesh.tables
+    directions = load_directions(tables, mesh.pinion_radius, mesh.gear_radius)  # (6, pairs, P)
+    g = np.array([mesh.pinion_radius, -mesh.gear_radius, 1.0, -1.0, 0.0, 0.0])
+    k, c = tables[STIFFNESS], tables[DAMPING]
+    excitation = k * tables[ERROR] + c * tables[ERROR_SLOPE] * mesh.roll_speed
+    return (-(directions * k).sum(axis=1).T, -(directions * c).sum(axis=1).T, -(directions * excitation).sum(axis=1).T,
+            g)
 
 
 def node_weights(samples: int, cycles: int, nodes: int, offset: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -29,7 +29,7 @@ from gearmj.lumped.assembly import periodic_system
 from gearmj.lumped.integrate import Trajectory
 from gearmj.lumped.orbit import periodic_orbit
 from gearmj.lumped.shooting import periodic_steady_state
-from gearmj.lumped.symmetry import CHORD_COARSENING, cyclic_orbit
+from gearmj.lumped.symmetry import cyclic_orbit
 from gearmj.lumped.sweep import train_builder
 from gearmj.model.loader import load_train
 from gearmj.system import StartState, reduction, static_state
@@ -63,8 +63,8 @@ def by_shooting(system, steps: int, how: str = "kernel"):
         trajectory = Trajectory(steady.trajectory.time, steady.trajectory.q @ expansion.T,
                                 steady.trajectory.q_rate @ expansion.T)
     else:
-        orbit = {"symmetric": lambda: cyclic_orbit(system, steps),
-                 "chord": lambda: cyclic_orbit(system, steps, coarsening=CHORD_COARSENING)}.get(how)
+        orbit = {"symmetric": lambda: cyclic_orbit(system, steps, preconditioned=False),
+                 "krylov": lambda: cyclic_orbit(system, steps)}.get(how)
         trajectory = (orbit() if orbit else full_orbit(system, steps)).trajectory
     return spectra(system, trajectory.q[:-1], trajectory.q_rate[:-1]), trajectory
 
@@ -115,7 +115,7 @@ def main() -> None:
     steps = [count * math.ceil(STEPS_PER_NATURAL_PERIOD * f_max * s.period.period / count) for s in systems]
     by_shooting(systems[0], steps[0], "symmetric"), by_transient(systems[0], steps[0], static_state(systems[0]), 10)
     by_shooting(systems[0], steps[0], "dense")
-    times = dict.fromkeys(("shooting", "dense", "symmetric", "chord", "static", "quasi-static", "previous"), 0.0)
+    times = dict.fromkeys(("shooting", "dense", "symmetric", "krylov", "static", "quasi-static", "previous"), 0.0)
     results = {key: [] for key in times}
     cycles = {key: [] for key in ("static", "quasi-static", "previous")}
     previous_start = None
@@ -123,7 +123,7 @@ def main() -> None:
         order = list(times) if index % 2 == 0 else list(times)[::-1]
         for method in order:
             begin = time.perf_counter()
-            if method in ("shooting", "dense", "symmetric", "chord"):
+            if method in ("shooting", "dense", "symmetric", "krylov"):
                 spectrum, trajectory = by_shooting(system, count, {"shooting": "kernel"}.get(method, method))
                 if method == "shooting":
                     orbit = trajectory
@@ -143,7 +143,7 @@ def main() -> None:
           f"({min(steps)}-{max(steps)} steps per mesh cycle)")
     labels = {"shooting": "shooting (full period, kernel)", "dense": "shooting (full period, dense form)",
               "symmetric": "shooting (cyclic symmetry, T/N)",
-              "chord": f"same, Jacobian at {CHORD_COARSENING}x the step (chord)",
+              "krylov": "same, Magnus-preconditioned GMRES (engine)",
               "static": "time integration from the static state", "quasi-static": "time from the quasi-static state",
               "previous": "time from the previous speed's orbit"}
     for key, label in labels.items():
@@ -152,7 +152,7 @@ def main() -> None:
     for base in ("static", "quasi-static", "previous"):
         print(f"ratio time ({base}) / shooting: kernel {times[base] / times['shooting']:.1f}x, dense "
               f"{times[base] / times['dense']:.1f}x, cyclic symmetry {times[base] / times['symmetric']:.1f}x, "
-              f"with the chord {times[base] / times['chord']:.1f}x")
+              f"Magnus + GMRES {times[base] / times['krylov']:.1f}x")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,135 @@
+"""The reduced state map of a linear train system over an interval by the fourth-order Magnus integrator.
+
+The lumped kernel's linear equations are, in the relative coordinates w = (G q, G q') of
+:func:`gearmj.lumped.orbit.state_basis`, w' = A(t) w + b(t) with
+
+    A = [[0, I], [-G M^-1 K(t) E, -G M^-1 C(t) E]],   b = [0, G M^-1 F(t)],
+
+K, C, F the constant springs and frame terms plus every mesh's law blended between its table nodes
+(:mod:`gearmj.system.matrices`; a spur mesh adds the rank-one K_j = k_j g^T, so the coefficients are assembled from
+one vector per mesh, not from n x n node matrices). The turning carrier's hold of the rigid rotation drops out: it
+acts along M r and G r = 0.
+
+The coefficients are linear in time inside each table cell, so pieces aligned with the cells (split further when a
+cell spans more than :data:`MAGNUS_STEPS` of the caller's RK4 steps) are integrated by the fourth-order Magnus step
+with two Gauss points (Iserles & Norsett 1999; Blanes, Casas & Ros 2000):
+
+    Omega = h/2 (A_1 + A_2) + sqrt(3) h^2 / 12 [A_2, A_1],   w(t + h) = exp(Omega) w(t)
+
+on the augmented matrix [[A, b], [0, 0]], which also carries the particular part. The matrix exponential is exact
+for the frozen dynamics, so the piece may span several periods of the highest natural frequency: the map costs a
+few dozen small exponentials instead of 2 n_r integrated columns. It is the approximate Jacobian with which
+:mod:`gearmj.lumped.symmetry` solves the boundary condition of the kernel's own (RK4) map.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.linalg
+
+from gearmj.system import Reduction, TrainSystem
+from gearmj.system.matrices import constant_matrices, spur_node_loads
+
+#: at most this many of the caller's RK4 steps per Magnus piece (the pieces then resolve the fastest modes' coupling
+#: to the stiffness variation; measured on the four-planet set: preconditioned residual 1e-5 to 1e-3 of the exact)
+MAGNUS_STEPS = 8
+
+
+def linear_law(system: TrainSystem) -> bool:
+    """The system's loads are affine in the state with spur tables (no contact law, no helical matrices): the
+    coefficients of this module are then the kernel's."""
+    return all(mesh.kind == "spur" and not mesh.nonlinear for mesh in system.meshes)
+
+
+def reduced_coefficients(system: TrainSystem, basis: Reduction, times: np.ndarray) -> np.ndarray:
+    """(len(times), m + 1, m + 1): the augmented [[A(t), b(t)], [0, 0]] of the module docstring, m = 2 n_r."""
+    e, inverse_mass = basis.expansion, 1.0 / system.mass
+    weighted = basis.projection * inverse_mass          # G M^-1
+    r = e.shape[1]
+    stiffness, damping = constant_matrices(system)
+    times = np.asarray(times, dtype=float)
+    out = np.zeros((len(times), 2 * r + 1, 2 * r + 1))
+    out[:, :r, r:2 * r] = np.eye(r)
+    out[:, r:2 * r, :r] = -weighted @ stiffness @ e
+    out[:, r:2 * r, r:2 * r] = -weighted @ damping @ e
+    out[:, r:2 * r, -1] = weighted @ system.lumped_loads
+    columns, rows = np.zeros((3, len(times), r, len(system.meshes))), np.zeros((len(system.meshes), r))
+    for m, mesh in enumerate(system.meshes):
+        select = np.zeros((mesh.rows, system.size))
+        select[:, list(mesh.indices)] = mesh.selection
+        *nodes, g = spur_node_loads(mesh)
+        rows[m] = e.T @ (select.T @ g)                  # delta in the relative coordinates
+        x = (mesh.roll_speed * times + mesh.roll_offset) / mesh.table_pitch * mesh.nodes
+        j0 = np.floor(x).astype(np.int64) % mesh.nodes
+        w = (x - np.floor(x))[:, None]
+        for k, node in enumerate(nodes):  # K, C, F columns at the table nodes in the relative coordinates, blended
+            lifted = node @ (weighted @ select.T).T
+            columns[k, :, :, m] = (1.0 - w) * lifted[j0] + w * lifted[(j0 + 1) % mesh.nodes]
+    out[:, r:2 * r, :r] -= columns[0] @ rows
+    out[:, r:2 * r, r:2 * r] -= columns[1] @ rows
+    out[:, r:2 * r, -1] += columns[2].sum(axis=2)
+    return out
+
+
+def magnus_pieces(system: TrainSystem, length: float, step: float) -> int:
+    """Pieces over ``length`` s: one per table cell of the finest mesh table, each split into pieces of at most
+    :data:`MAGNUS_STEPS` RK4 steps of ``step`` s."""
+    cell = min(mesh.table_pitch / mesh.nodes / abs(mesh.roll_speed) for mesh in system.meshes)
+    cells = max(1, round(length / cell))
+    return cells * max(1, math.ceil(length / cells / (MAGNUS_STEPS * step) - 1e-9))
+
+
+def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """(Phi (m, m), p (m,)): w(start + length) = Phi w(start) + p in the relative coordinates, by ``pieces`` equal
+    fourth-order Magnus steps (module docstring). The coefficients are read at the piece ends and taken linear in
+    between (exact inside a table cell), so Omega = h (A_0 + A_1) / 2 + h^2 / 12 [A_1 - A_0, A_0]."""
+    h = length / pieces
+    ends = reduced_coefficients(system, basis, start + h * np.arange(pieces + 1))
+    scale = _balance(ends[0])
+    # single precision from here: the map only preconditions (GMRES removes its 1e-6), and the stacked 41 x 41
+    # products run 4-5x faster
+    ends = (ends * (scale[None, None, :] / scale[None, :, None])).astype(np.float32)
+    first, change = ends[:-1], np.diff(ends, axis=0)
+    omega = h * (first + 0.5 * change) + (h * h / 12.0) * (change @ first - first @ change)
+    total = _product(_exponentials(omega)).astype(float) * scale[:, None] / scale[None, :]
+    return total[:-1, :-1], total[:-1, -1]
+
+
+def _balance(matrix: np.ndarray) -> np.ndarray:
+    """Diagonal scaling d with d_j / d_i A_ij of comparable size (positions against velocities: the exponentials'
+    norms become h omega instead of h omega^2)."""
+    _, (scale, _) = scipy.linalg.matrix_balance(matrix, permute=False, separate=True)
+    return scale
+
+
+def _exponentials(omega: np.ndarray) -> np.ndarray:
+    """exp of every matrix of the stack (k, m, m): Taylor to degree 8 in Paterson-Stockmeyer form after scaling to
+    a 1-norm <= 1/2 (truncation 0.5^9 / 9! = 5e-9 relative), then squaring. Entries below 1e-12 of the largest are
+    dropped: their powers would be subnormal single-precision numbers, which make the products several times slower."""
+    omega = np.where(np.abs(omega) < 1e-12 * np.abs(omega).max(), 0.0, omega).astype(omega.dtype)  # no subnormals
+    norm = float(np.abs(omega).sum(axis=1).max())
+    squarings = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
+    a = omega / 2.0 ** squarings
+    diagonal = np.arange(a.shape[-1])  # (float32 in, float32 out)
+    a2 = a @ a
+    a3, a4 = a2 @ a, a2 @ a2
+    high = a / 120.0 + a2 / 720.0 + a3 / 5040.0 + a4 / 40320.0
+    high[:, diagonal, diagonal] += 1.0 / 24.0
+    out = a4 @ high
+    out += a + a2 / 2.0 + a3 / 6.0
+    out[:, diagonal, diagonal] += 1.0
+    for _ in range(squarings):
+        out = out @ out
+    return out
+
+
+def _product(maps: np.ndarray) -> np.ndarray:
+    """maps[-1] ... maps[1] maps[0] by pairwise products (a tree of stacked multiplications)."""
+    while maps.shape[0] > 1:
+        if maps.shape[0] % 2:
+            maps = np.concatenate([maps, np.eye(maps.shape[-1], dtype=maps.dtype)[None]])
+        maps = maps[1::2] @ maps[0::2]
+    return maps[0]
