@@ -81,7 +81,8 @@ def test_bundled_set_runs_and_compares_in_both_engines(capsys):
     the bundled set. Theory (independent of the code): the set is in phase (z_s / N = 7), so every planet's two meshes
     respond identically (1e-9) and by Parker's rule no mesh order loads the sun's translation (the sun's bearing force
     harmonics < 1e-9 of the mesh forces'). Consistency (not physics): MuJoCo's exact multibody dynamics against the
-    lumped linearisation within 2e-2 (measured 8.3e-3, the pins' tangential load), with the note saying why."""
+    lumped linearisation within 2e-2 (measured 8.3e-3, the pins' tangential load; time histories 6.5e-3), with
+    the note saying why."""
     payloads = {}
     for engine in ("lumped", "mujoco"):
         assert main(["run", "planetary_set", "--engine", engine, "--json"]) == 0
@@ -101,6 +102,9 @@ def test_bundled_set_runs_and_compares_in_both_engines(capsys):
     assert main(["compare", "planetary_set", "--json"]) == 0
     compared = json.loads(capsys.readouterr().out)
     assert compared["max_relative_difference"] < 2e-2
+    # dimensionless, floored like the spectra: the ring's bearing force vanishes by the phasing (5e-12 N) and its
+    # round-off no longer divides by its own peak-to-peak (was 263; measured 6.5e-3)
+    assert compared["max_time_history_difference"] < 2e-2
     assert "Lin & Parker's linearisation" in compared["note"]
 
 

@@ -34,8 +34,9 @@ def relative_difference(a: np.ndarray, b: np.ndarray, floor: float = 0.0) -> flo
     return float(np.abs(a - b).max() / scale) if scale > 0 else 0.0
 
 
-def history_difference(mj: RunResult, lumped: RunResult, name: str) -> float:
-    """Largest difference of one steady-state period of ``name``, relative to its peak-to-peak.
+def history_difference(mj: RunResult, lumped: RunResult, name: str, floor: float = 0.0) -> float:
+    """Largest difference of one steady-state period of ``name``, relative to its peak-to-peak and at least
+    ``floor`` (in the output's unit; dimensionless result).
 
     MuJoCo records after each step (t = h .. T of a period), the lumped steady state from t = 0; by
     periodicity the MuJoCo record is rotated by one sample.
@@ -43,7 +44,7 @@ def history_difference(mj: RunResult, lumped: RunResult, name: str) -> float:
     reference = np.asarray(lumped.outputs[name])
     steps = reference.shape[0]
     record = np.roll(np.asarray(mj.outputs[name])[-steps:], 1)
-    scale = float(np.ptp(reference)) or float(np.abs(reference).max()) or 1.0
+    scale = max(float(np.ptp(reference)), floor) or float(np.abs(reference).max()) or 1.0
     return float(np.abs(record - reference).max() / scale)
 
 
@@ -51,7 +52,10 @@ def compare_results(mj: RunResult, lumped: RunResult, orders: int) -> dict:
     """The ``gearmj compare`` JSON: per output (a train: per output and mesh, ``"<mesh>/<output>"``) the first
     ``orders`` amplitudes of both engines and their relative difference, the time-history difference, and the
     maximum over outputs. Differences are relative to the largest line of that output's spectrum over all meshes
-    and at least :data:`ROUNDOFF` of the largest line of any output of the same unit."""
+    and at least :data:`ROUNDOFF` of the largest line of any output of the same unit; time-history differences
+    to the output's peak-to-peak and at least :data:`ROUNDOFF` of the largest peak-to-peak of the same unit (an
+    output that vanishes by symmetry, e.g. a planetary ring's bearing force cancelled by the mesh phasing, would
+    otherwise divide its round-off difference by its own round-off)."""
     meshes_mj, meshes_lumped = mj.mesh_harmonics(), lumped.mesh_harmonics()
     single = len(meshes_lumped) == 1
     names = [n for n in (OUTPUTS if single else next(iter(meshes_lumped.values())))
@@ -59,9 +63,11 @@ def compare_results(mj: RunResult, lumped: RunResult, orders: int) -> dict:
              and "normal_" not in n and "friction_" not in n]
     scale = {n: max(float(np.abs(table[n][:orders]).max()) for table in meshes_lumped.values()) for n in names}
     largest: dict[str, float] = {}  # per unit (suffix _m, _n, _rad): the largest line of the lumped engine
+    spread: dict[str, float] = {}   # and the largest peak-to-peak of its time histories
     for name in names:
         unit = name.rsplit("_", 1)[1]
         largest[unit] = max(largest.get(unit, 0.0), scale[name])
+        spread[unit] = max(spread.get(unit, 0.0), float(np.ptp(np.asarray(lumped.outputs[name]))))
     per_output = {}
     for mesh, table in meshes_lumped.items():
         for name in names:
@@ -69,7 +75,8 @@ def compare_results(mj: RunResult, lumped: RunResult, orders: int) -> dict:
             floor = max(scale[name], ROUNDOFF * largest[name.rsplit("_", 1)[1]])
             per_output[name if single else f"{mesh}/{name}"] = {
                 "mujoco": a, "lumped": b, "relative_difference": relative_difference(a, b, floor),
-                "time_history_difference": history_difference(mj, lumped, name)}
+                "time_history_difference": history_difference(mj, lumped, name,
+                                                              ROUNDOFF * spread[name.rsplit("_", 1)[1]])}
     return {"max_relative_difference": max(v["relative_difference"] for v in per_output.values()),
             "max_time_history_difference": max(v["time_history_difference"] for v in per_output.values()),
             "orders": orders, "mesh_frequency_hz": mj.mesh_frequency_hz,
