@@ -45,7 +45,7 @@ def test_cyclic_shooting_reproduces_the_full_period(overrides, step):
 @pytest.mark.parametrize("overrides", [SEQUENTIAL, ["stiffness.positions=64"]])
 def test_preconditioned_krylov_lands_on_the_kernel_orbit(overrides, monkeypatch):
     """Consistency (a second route to the same fixed point): GMRES preconditioned with the Magnus map lands on the
-    orbit of the kernel's RK4 steps that the exact homogeneous columns give, to 1e-8 (KRYLOV_TOLERANCE 1e-9 on the
+    orbit of the kernel's RK4 steps that the exact homogeneous columns give, to 1e-8 (KRYLOV_TOLERANCE 1e-8 on the
     residual); its multipliers are the Magnus map's, within 1e-4 of RK4's at 512 steps per cycle. A GMRES that
     cannot converge (no iterations allowed) falls back to the exact columns."""
     system = compile_system(load_train(MODELS / "planetary_set.toml", overrides))

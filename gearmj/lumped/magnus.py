@@ -32,9 +32,10 @@ import scipy.linalg
 from gearmj.system import Reduction, TrainSystem
 from gearmj.system.matrices import constant_matrices, spur_node_loads
 
-#: at most this many of the caller's RK4 steps per Magnus piece (the pieces then resolve the fastest modes' coupling
-#: to the stiffness variation; measured on the four-planet set: preconditioned residual 1e-5 to 1e-3 of the exact)
-MAGNUS_STEPS = 8
+#: at most this many of the caller's RK4 steps per Magnus piece (at 40 steps per period of the highest mode: h omega
+#: <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the kernel's orbit
+#: and one GMRES iteration reaches KRYLOV_TOLERANCE at every speed from 500 to 6000 rpm)
+MAGNUS_STEPS = 4
 
 
 def linear_law(system: TrainSystem) -> bool:

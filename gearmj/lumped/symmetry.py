@@ -16,7 +16,7 @@ planet and turning the central members' translations by 2 pi / N in the carrier 
   the interval. Instead the fourth-order Magnus map of :mod:`gearmj.lumped.magnus` (a few dozen 41 x 41
   exponentials) gives Phi_M, p_M; a_0 = (P - Phi_M)^-1 p_M is within 1e-5 to 1e-1 of the solution, and GMRES on
   R(a) = 0 right-preconditioned by (P - Phi_M)^-1 (Saad & Schultz 1986) needs one kernel run of the interval per
-  iteration, typically 1 to 3. The runs are stored: the response is linear, so the orbit is the first (forced) run
+  iteration, typically one. The runs are stored: the response is linear, so the orbit is the first (forced) run
   plus the GMRES combination of the homogeneous ones -- no final run. The orbit is that of the kernel's RK4 steps to
   :data:`KRYLOV_TOLERANCE`; the multipliers are the Magnus map's (closer to the exact ones than RK4's).
 
@@ -79,8 +79,9 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
     return CyclicSymmetry(turn, count, round(gamma * count) % count)
 
 
-#: relative residual |w(T/N) - S^j w(0)| / |w| at which the Krylov iteration stops, and its iteration limit
-KRYLOV_TOLERANCE, KRYLOV_ITERATIONS = 1e-9, 12
+#: relative residual |w(T/N) - S^j w(0)| / |w| at which the Krylov iteration stops (the orbit is then within ~1e-9 of
+#: the kernel's fixed point, against RK4's own ~1e-6 at 40 steps per highest period), and its iteration limit
+KRYLOV_TOLERANCE, KRYLOV_ITERATIONS = 1e-8, 12
 
 
 @single_blas_thread
