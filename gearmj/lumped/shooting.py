@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearmj.blas import single_blas_thread
 from gearmj.errors import ModelError
 from gearmj.lumped.integrate import Trajectory, propagate, propagate_first_order
 from gearmj.lumped.stepmap import along, block_products, period_map, rk4_terms, step_maps
@@ -53,6 +54,7 @@ class SteadyState:
 RECORD_LIMIT = 4_000_000
 
 
+@single_blas_thread  # stacked small products: OpenBLAS threads on a busy machine made them 45x slower
 def fundamental_states(system: PeriodicSystem, steps: int, integrator: str = "rk4", stride: int = 1) -> np.ndarray:
     """(steps // stride + 1, 2n, 2n + 1): the fundamental matrix Phi(t_k) and the particular solution from
     rest z_p(t_k) over one period (the RK4 map is linear, so any orbit is Phi(t_k) z0 + z_p(t_k))."""
@@ -122,6 +124,7 @@ def downstream_coordinates(system: PeriodicSystem, coefficients: tuple | None = 
     return chosen
 
 
+@single_blas_thread
 def periodic_steady_state(system: PeriodicSystem, steps: int, integrator: str = "rk4", reduce: bool = True
                           ) -> SteadyState:
     """The T-periodic response at every step of one period (``reduce``: use the downstream reduction)."""
