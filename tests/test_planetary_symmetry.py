@@ -43,17 +43,25 @@ def test_cyclic_shooting_reproduces_the_full_period(overrides, step):
 
 
 @pytest.mark.parametrize("overrides", [SEQUENTIAL, ["stiffness.positions=64"]])
-def test_preconditioned_krylov_lands_on_the_kernel_orbit(overrides, monkeypatch):
-    """Consistency (a second route to the same fixed point): GMRES preconditioned with the Magnus map lands on the
-    orbit of the kernel's RK4 steps that the exact homogeneous columns give, to 1e-8 (KRYLOV_TOLERANCE 1e-8 on the
-    residual); its multipliers are the Magnus map's, within 1e-4 of RK4's at 512 steps per cycle. A GMRES that
-    cannot converge (no iterations allowed) falls back to the exact columns."""
+def test_preconditioned_shooting_lands_on_the_kernel_orbit(overrides, monkeypatch):
+    """Consistency (a second route to the same fixed point): GMRES on kernel runs (corrections not allowed) lands on
+    the orbit of the kernel's RK4 steps that the exact homogeneous columns give, to 1e-8 (measured 5e-13, 2e-11 in
+    q'); the Magnus start with its chord correction carried by the Magnus pieces within 1e-7 in q and 2e-6 in q'
+    (measured 1.1e-8, 5e-7: 250x below this step's own RK4 error, 2.9e-6 and 1.2e-4 against 1024 steps). The
+    multipliers are the Magnus map's, within 1e-4 of RK4's. A GMRES that cannot converge (no iterations allowed)
+    falls back to the exact columns."""
     system = compile_system(load_train(MODELS / "planetary_set.toml", overrides))
     exact = cyclic_orbit(system, 512, preconditioned=False)
-    krylov = cyclic_orbit(system, 512)
-    for a, b in ((krylov.trajectory.q, exact.trajectory.q), (krylov.trajectory.q_rate, exact.trajectory.q_rate)):
-        assert np.abs(a - b).max() < 1e-8 * np.abs(b).max()
-    assert abs(np.abs(krylov.multipliers).max() - np.abs(exact.multipliers).max()) < 1e-4
+
+    def check(orbit, tolerance, rate_tolerance):
+        assert np.abs(orbit.trajectory.q - exact.trajectory.q).max() < tolerance * np.abs(exact.trajectory.q).max()
+        rate = np.abs(exact.trajectory.q_rate).max()
+        assert np.abs(orbit.trajectory.q_rate - exact.trajectory.q_rate).max() < rate_tolerance * rate
+        assert abs(np.abs(orbit.multipliers).max() - np.abs(exact.multipliers).max()) < 1e-4
+
+    check(cyclic_orbit(system, 512), 1e-7, 2e-6)
+    monkeypatch.setattr(symmetry_module, "CORRECTION_LIMIT", 0.0)
+    check(cyclic_orbit(system, 512), 1e-8, 1e-8)
     monkeypatch.setattr(symmetry_module, "KRYLOV_ITERATIONS", 0)
     fallback = cyclic_orbit(system, 512)
     assert np.abs(fallback.trajectory.q - exact.trajectory.q).max() < 1e-12 * np.abs(exact.trajectory.q).max()
@@ -71,7 +79,7 @@ def test_magnus_map_converges_at_fourth_order():
     expand, project = state_basis(basis)
     steps = 64 * 16
     reference = project @ _columns(kernel, expand, steps, length / steps)[:, :-1]
-    errors = [np.abs(magnus_map(system, basis, 0.0, length, pieces)[0] - reference).max() for pieces in (16, 32, 64)]
+    errors = [np.abs(magnus_map(system, basis, 0.0, length, pieces).jacobian - reference).max() for pieces in (16, 32, 64)]
     ratios = [errors[0] / errors[1], errors[1] / errors[2]]
     assert all(16 * 0.6 < r < 16 * 1.4 for r in ratios), (errors, ratios)
     rng = np.random.default_rng(5)

@@ -25,6 +25,7 @@ few dozen small exponentials instead of 2 n_r integrated columns. It is the appr
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
@@ -82,11 +83,41 @@ def magnus_pieces(system: TrainSystem, length: float, step: float) -> int:
     return cells * max(1, math.ceil(length / cells / (MAGNUS_STEPS * step) - 1e-9))
 
 
-def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """(Phi (m, m), p (m,)): w(start + length) = Phi w(start) + p in the relative coordinates, by ``pieces`` equal
-    fourth-order Magnus steps (module docstring). The coefficients are read at the piece ends and taken linear in
-    between (exact inside a table cell), so Omega = h (A_0 + A_1) / 2 + h^2 / 12 [A_1 - A_0, A_0]."""
+@dataclass(frozen=True)
+class MagnusMap:
+    """The map of the interval, w(end) = ``jacobian`` w(start) + ``particular``, and its pieces (balanced, single
+    precision: w_bal = w / scale) to carry a homogeneous state along the interval."""
+
+    jacobian: np.ndarray     # (m, m)
+    particular: np.ndarray   # (m,)
+    pieces: np.ndarray       # (k, m + 1, m + 1) exp(Omega) of every piece, balanced
+    rates: np.ndarray        # (k + 1, m + 1, m + 1) the augmented A at the piece ends, balanced
+    scale: np.ndarray        # (m + 1,)
+    length: float            # s
+
+    def homogeneous(self, start: np.ndarray, per_piece: int) -> np.ndarray:
+        """(k per_piece + 1, m): the homogeneous state from ``start`` at ``per_piece`` equal sub-steps of every
+        piece: the piece maps at the ends, cubic Hermite interpolation with w' = A w in between (error about
+        (h omega)^4 / 384 of the fastest content)."""
+        m = len(start)
+        y = np.zeros((len(self.rates), m + 1), dtype=np.float32)
+        y[0, :m] = start / self.scale[:m]
+        for k, piece in enumerate(self.pieces):
+            y[k + 1] = piece @ y[k]
+        ends = y.astype(float)
+        slopes = np.einsum("kij,kj->ki", self.rates.astype(float), ends)   # dw/dt per unit time
+        h = self.length / len(self.pieces)
+        s = np.arange(per_piece)[:, None] / per_piece
+        basis = (2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2)
+        inner = (basis[0] * ends[:-1, None] + (h * basis[1]) * slopes[:-1, None] + basis[2] * ends[1:, None]
+                 + (h * basis[3]) * slopes[1:, None]).reshape(-1, m + 1)
+        return np.vstack([inner, ends[-1:]])[:, :m] * self.scale[:m]
+
+
+def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int) -> MagnusMap:
+    """The map of w over [start, start + ``length``] in the relative coordinates by ``pieces`` equal fourth-order
+    Magnus steps (module docstring). The coefficients are read at the piece ends and taken linear in between (exact
+    inside a table cell), so Omega = h (A_0 + A_1) / 2 + h^2 / 12 [A_1 - A_0, A_0]."""
     h = length / pieces
     ends = reduced_coefficients(system, basis, start + h * np.arange(pieces + 1))
     scale = _balance(ends[0])
@@ -95,8 +126,9 @@ def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: floa
     ends = (ends * (scale[None, None, :] / scale[None, :, None])).astype(np.float32)
     first, change = ends[:-1], np.diff(ends, axis=0)
     omega = h * (first + 0.5 * change) + (h * h / 12.0) * (change @ first - first @ change)
-    total = _product(_exponentials(omega)).astype(float) * scale[:, None] / scale[None, :]
-    return total[:-1, :-1], total[:-1, -1]
+    steps = _exponentials(omega)
+    total = _product(steps).astype(float) * scale[:, None] / scale[None, :]
+    return MagnusMap(total[:-1, :-1], total[:-1, -1], steps, ends, scale, length)
 
 
 def _balance(matrix: np.ndarray) -> np.ndarray:

@@ -11,14 +11,16 @@ planet and turning the central members' translations by 2 pi / N in the carrier 
 * In phase (k = 0): x(t) = S x(t), the response lies in the symmetric subspace Fix(S); shooting there takes
   2 dim Fix + 1 columns instead of 2 n + 1 (about 1/N), and gives the multipliers of that subspace only.
 
-* Preconditioned Krylov solve (the engine's path for a linear law): the boundary condition is affine in the
-  unknowns a, R(a) = (Phi - P) a + p, and the 2 n_r homogeneous columns of the exact Phi would cost 2 n_r runs over
-  the interval. Instead the fourth-order Magnus map of :mod:`gearmj.lumped.magnus` (a few dozen 41 x 41
-  exponentials) gives Phi_M, p_M; a_0 = (P - Phi_M)^-1 p_M is within 1e-5 to 1e-1 of the solution, and GMRES on
-  R(a) = 0 right-preconditioned by (P - Phi_M)^-1 (Saad & Schultz 1986) needs one kernel run of the interval per
-  iteration, typically one. The runs are stored: the response is linear, so the orbit is the first (forced) run
-  plus the GMRES combination of the homogeneous ones -- no final run. The orbit is that of the kernel's RK4 steps to
-  :data:`KRYLOV_TOLERANCE`; the multipliers are the Magnus map's (closer to the exact ones than RK4's).
+* Preconditioned solve (the engine's path for a linear law): the boundary condition is affine in the unknowns a,
+  R(a) = (Phi - P) a + p, and the 2 n_r homogeneous columns of the exact Phi would cost 2 n_r runs over the
+  interval. Instead the fourth-order Magnus map of :mod:`gearmj.lumped.magnus` (stacked 41 x 41 exponentials on
+  the table cells) gives Phi_M, p_M and a_0 = (P - Phi_M)^-1 p_M, within 1e-5 to 1e-3 of the solution. One forced
+  kernel run from a_0 gives the residual r_0 and the chord correction d = (P - Phi_M)^-1 r_0. A correction below
+  :data:`CORRECTION_LIMIT` of |a_0| is carried along the interval by the Magnus pieces (cubic Hermite in between)
+  and added to the run: one kernel run in all. A larger one starts GMRES on R(a) = 0 right-preconditioned by
+  (P - Phi_M)^-1 (Saad & Schultz 1986), one homogeneous kernel run per iteration, the orbit the forced run plus the
+  GMRES combination of the stored runs (the response is linear), to :data:`KRYLOV_TOLERANCE`. The multipliers are
+  the Magnus map's (within 1e-4 of RK4's; closer to the exact flow's).
 
 The kernel (:mod:`gearmj.lumped.kernel`) integrates, the reduced coordinates are those of
 :mod:`gearmj.lumped.orbit` (S commutes with the reduction: it keeps the rigid rotation and the mass).
@@ -35,7 +37,7 @@ import scipy.linalg
 from gearmj.blas import single_blas_thread
 from gearmj.lumped.integrate import Trajectory
 from gearmj.lumped.kernel import kernel_system, propagate
-from gearmj.lumped.magnus import linear_law, magnus_map, magnus_pieces
+from gearmj.lumped.magnus import MagnusMap, linear_law, magnus_map, magnus_pieces
 from gearmj.lumped.orbit import state_basis
 from gearmj.lumped.shooting import SteadyState
 from gearmj.planetary.lumped import CENTRAL
@@ -79,6 +81,10 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
     return CyclicSymmetry(turn, count, round(gamma * count) % count)
 
 
+#: largest chord correction |a_1 - a_0| / |a_0| carried by the Magnus pieces instead of kernel runs (its own error is
+#: about the preconditioner's error times the correction; bench_planetary_train_shooting's set, 500-6000 rpm:
+#: corrections 1.5e-5 - 3.3e-4, the orbit then within 2e-9 (q) and 1e-7 (q') of the kernel's fixed point)
+CORRECTION_LIMIT = 1e-3
 #: relative residual |w(T/N) - S^j w(0)| / |w| at which the Krylov iteration stops (the orbit is then within ~1e-9 of
 #: the kernel's fixed point, against RK4's own ~1e-6 at 40 steps per highest period), and its iteration limit
 KRYLOV_TOLERANCE, KRYLOV_ITERATIONS = 1e-8, 12
@@ -115,10 +121,9 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
     shot = None
     if preconditioned and linear_law(system) and not basis.damped:
         length = problem.steps * h
-        phi, particular = magnus_map(system, basis, 0.0, length, magnus_pieces(system, length, h))
-        if fixed is not None:
-            phi, particular = fixed.T @ phi @ fixed, fixed.T @ particular
-        shot = _krylov_orbit(kernel, problem, phi, particular)
+        magnus = magnus_map(system, basis, 0.0, length, magnus_pieces(system, length, h))
+        shot = _preconditioned_orbit(kernel, problem, magnus, np.eye(len(turn_r)) if fixed is None else fixed,
+                                     expand)
     shot = shot or _exact_orbit(kernel, problem)
     if symmetry.step == 0:
         states, multipliers = shot.states, np.linalg.eigvals(shot.jacobian)
@@ -157,17 +162,31 @@ def _run(kernel, problem: _Boundary, unknowns: np.ndarray, forced: float) -> np.
                      0.0, 1)[:, 0]
 
 
-def _krylov_orbit(kernel, problem: _Boundary, jacobian: np.ndarray, particular: np.ndarray) -> _Shot | None:
-    """GMRES on R(a) = left z(a) - target a = 0 right-preconditioned by (target - jacobian)^-1, starting from the
-    approximate solution (module docstring); None when it stalls."""
+def _preconditioned_orbit(kernel, problem: _Boundary, magnus: MagnusMap, restrict: np.ndarray, expand: np.ndarray
+                          ) -> _Shot | None:
+    """The orbit from the Magnus map (module docstring): one forced kernel run from the Magnus start a_0, then the
+    chord correction (target - Phi_M)^-1 r_0 carried along the interval by the Magnus pieces when it is below
+    :data:`CORRECTION_LIMIT` of |a|, else GMRES on kernel runs; None when GMRES stalls."""
+    jacobian = restrict.T @ magnus.jacobian @ restrict
     factors = scipy.linalg.lu_factor(problem.target - jacobian)
-    unknowns = scipy.linalg.lu_solve(factors, particular)
+    unknowns = scipy.linalg.lu_solve(factors, restrict.T @ magnus.particular)
     states = _run(kernel, problem, unknowns, 1.0)
     residual = problem.left @ states[-1] - problem.target @ unknowns
+    if not np.all(np.isfinite(residual)):
+        return None
+    correction = scipy.linalg.lu_solve(factors, residual)
+    per_piece, rest = divmod(problem.steps, len(magnus.pieces))
+    if not rest and np.linalg.norm(correction) <= CORRECTION_LIMIT * np.linalg.norm(unknowns):
+        return _Shot(states + magnus.homogeneous(restrict @ correction, per_piece) @ expand.T, jacobian)
+    return _krylov_orbit(kernel, problem, factors, unknowns, states, residual, jacobian)
+
+
+def _krylov_orbit(kernel, problem: _Boundary, factors, unknowns: np.ndarray, states: np.ndarray,
+                  residual: np.ndarray, jacobian: np.ndarray) -> _Shot | None:
+    """GMRES on R(a) = left z(a) - target a = 0 right-preconditioned by (target - jacobian)^-1 (``factors``), from
+    ``unknowns`` with its forced run ``states`` and ``residual`` (module docstring); None when it stalls."""
     tolerance = KRYLOV_TOLERANCE * np.linalg.norm(unknowns)
     beta = np.linalg.norm(residual)
-    if not np.isfinite(beta):
-        return None
     basis, directions, runs = [-residual / beta], [], []
     hessenberg = np.zeros((KRYLOV_ITERATIONS + 1, KRYLOV_ITERATIONS))
     size, k = beta, 0
