@@ -3,8 +3,10 @@ speed, with the mesh-order and shaft-order lines and their crossings (He 2.21, 4
 
 The modes are those of the time-averaged lumped system in relative coordinates (the rigid rotation left out,
 :func:`gearmj.lumped.modal.averaged_frequencies`), rebuilt at every speed when a mesh's friction depends on speed
-(else computed once: they do not move). Neither engine has gyroscopic terms (He's LTV models neglect them), so
-the lines are flat without speed-dependent friction. Orders are drive-shaft orders: mesh order j of a mesh whose
+(else computed once: they do not move), and when a planetary set's carrier turns: its frame's Coriolis and
+centripetal terms (Lin & Parker 1999) split the degenerate translational modes in proportion to the carrier speed.
+Otherwise neither engine has gyroscopic terms (He's LTV models neglect them), so the lines are flat without
+speed-dependent friction. Orders are drive-shaft orders: mesh order j of a mesh whose
 pinion turns at r times the drive speed is j z_p r; a shaft's first order is its speed ratio.
 """
 
@@ -54,7 +56,8 @@ def campbell_diagram(model: GearPair | GearTrain, speeds: np.ndarray | None = No
     speeds = default_speeds(train, dof) if speeds is None else np.asarray(speeds, dtype=float)
     orders = campbell_orders(train, dof)[0] if orders is None else orders
     build = train_builder(train, "speed", dof)
-    if any(depends_on_speed(m.pair) for m in train.meshes.values()):
+    turning = any(part.turning for part in build(train.drive.speed).planetary)
+    if turning or any(depends_on_speed(m.pair) for m in train.meshes.values()):
         frequencies = np.stack([averaged_frequencies(build(float(v))) for v in speeds])
     else:
         frequencies = np.tile(averaged_frequencies(build(train.drive.speed)), (speeds.size, 1))
