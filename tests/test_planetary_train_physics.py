@@ -80,7 +80,7 @@ def test_carrier_frame_terms_split_each_bearing_mode_by_the_carrier_speed(tmp_pa
 def test_train_path_reproduces_the_standalone_set(tmp_path):
     """Consistency (not physics): the star set (carrier held) compiled into the train and phase A's standalone
     Lin & Parker system of the same set give the same periodic response (mesh deflections of every mesh, 1e-9) and
-    Floquet multipliers. (With the carrier turning the two differ at 1e-4: phase A holds the carrier at its nominal
+    Floquet multipliers (1e-5: the train's are the Magnus map's). (With the carrier turning the two differ at 1e-4: phase A holds the carrier at its nominal
     speed, the train the mass-weighted rigid rotation, which Lin & Parker's centripetal and Coriolis terms see.)"""
     from gearmj.lumped.shooting import periodic_steady_state
     from gearmj.planetary.system import planetary_system
@@ -94,8 +94,9 @@ def test_train_path_reproduces_the_standalone_set(tmp_path):
             train_dte = steady.trajectory.q @ system.outputs[f"lp_{central}_planet{n}_dte_m"][0]
             alone = reference.trajectory.q @ standalone.system.outputs[f"{central}_planet{n}_m"][0]
             assert np.abs(train_dte - alone).max() <= 1e-9 * np.ptp(alone)
+    # the train path's multipliers are its Magnus map's (gearmj.lumped.symmetry; measured 2e-6 from RK4's)
     np.testing.assert_allclose(np.sort(np.abs(steady.multipliers))[-3:], np.sort(np.abs(reference.multipliers))[-3:],
-                               rtol=1e-9)
+                               rtol=1e-5)
 
 
 @pytest.mark.parametrize("held", ["ring", "carrier"])

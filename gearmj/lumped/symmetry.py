@@ -94,12 +94,12 @@ KRYLOV_TOLERANCE, KRYLOV_ITERATIONS = 1e-8, 12
 def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | None = None, preconditioned: bool = True
                  ) -> SteadyState:
     """The periodic response over one period at ``steps`` RK4 steps (+ 1 states, physical coordinates), by shooting
-    with the cyclic symmetry (module docstring); ``steps`` a multiple of N. The multipliers are complete for
-    sequential phasing and those of the symmetric subspace in phase.
+    with the cyclic symmetry (module docstring); ``steps`` a multiple of N.
 
-    ``preconditioned`` (and a linear law, an undamped rigid rotation): the boundary condition is solved by GMRES
-    preconditioned with the Magnus map, the multipliers are the Magnus map's; else (or when GMRES stalls) by the
-    exact homogeneous columns of the kernel's map."""
+    ``preconditioned`` and :func:`magnus_applies`: the Magnus start and correction (GMRES on kernel runs when the
+    correction is large), the multipliers complete, the Magnus map's; else (or when GMRES stalls) the exact
+    homogeneous columns of the kernel's map, the multipliers complete for sequential phasing and those of the
+    symmetric subspace in phase."""
     symmetry = cyclic_symmetry(system) if symmetry is None else symmetry
     if symmetry is None:
         raise ValueError("the system has no cyclic symmetry (one planetary set, equally spaced planets)")
@@ -118,15 +118,16 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
         j = pow(symmetry.step, -1, count)
         fixed, power = None, np.linalg.matrix_power(turn_r, j)
         problem = _Boundary(expand, project, power, steps // count, h)
-    shot = None
-    if preconditioned and linear_law(system) and not basis.damped:
+    shot, magnus = None, None
+    if preconditioned and magnus_applies(system, basis):
         length = problem.steps * h
         magnus = magnus_map(system, basis, 0.0, length, magnus_pieces(system, length, h))
         shot = _preconditioned_orbit(kernel, problem, magnus, np.eye(len(turn_r)) if fixed is None else fixed,
                                      expand)
     shot = shot or _exact_orbit(kernel, problem)
-    if symmetry.step == 0:
-        states, multipliers = shot.states, np.linalg.eigvals(shot.jacobian)
+    if symmetry.step == 0:  # the Magnus map over T is that of the whole set: complete multipliers
+        states = shot.states
+        multipliers = np.linalg.eigvals(shot.jacobian if magnus is None else magnus.jacobian)
     else:
         turn_j = np.linalg.matrix_power(state_turn, j)
         pieces, current = [shot.states[:-1]], shot.states[:-1]
@@ -137,6 +138,12 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
         multipliers = np.linalg.eigvals(np.linalg.solve(power, shot.jacobian)) ** count
     n = system.size
     return SteadyState(Trajectory(h * np.arange(steps + 1), states[:, :n], states[:, n:]), multipliers)
+
+
+def magnus_applies(system: TrainSystem, basis=None) -> bool:
+    """The Magnus map covers the system: a linear spur law and an undamped rigid rotation (the relative coordinates
+    of the map)."""
+    return linear_law(system) and not (reduction(system) if basis is None else basis).damped
 
 
 @dataclass(frozen=True)
@@ -177,7 +184,9 @@ def _preconditioned_orbit(kernel, problem: _Boundary, magnus: MagnusMap, restric
     correction = scipy.linalg.lu_solve(factors, residual)
     per_piece, rest = divmod(problem.steps, len(magnus.pieces))
     if not rest and np.linalg.norm(correction) <= CORRECTION_LIMIT * np.linalg.norm(unknowns):
-        return _Shot(states + magnus.homogeneous(restrict @ correction, per_piece) @ expand.T, jacobian)
+        # kept in the shooting subspace (in phase: Fix(S), which the single-precision pieces leave by ~1e-7)
+        carried = magnus.homogeneous(restrict @ correction, per_piece) @ restrict @ restrict.T
+        return _Shot(states + carried @ expand.T, jacobian)
     return _krylov_orbit(kernel, problem, factors, unknowns, states, residual, jacobian)
 
 
