@@ -48,8 +48,8 @@ def test_preconditioned_shooting_lands_on_the_kernel_orbit(overrides, monkeypatc
     the orbit of the kernel's RK4 steps that the exact homogeneous columns give, to 1e-8 (measured 5e-13, 2e-11 in
     q'); the Magnus start with its chord correction carried by the Magnus pieces within 1e-7 in q and 2e-6 in q'
     (measured 1.1e-8, 5e-7: 250x below this step's own RK4 error, 2.9e-6 and 1.2e-4 against 1024 steps). The
-    multipliers are the Magnus map's, all of them (in phase as well), within 1e-4 of RK4's over the full period. A GMRES that cannot converge (no iterations allowed)
-    falls back to the exact columns."""
+    multipliers are the Magnus map's, all of them (in phase as well), within 1e-4 of RK4's over the full period. A
+    GMRES that cannot converge (no iterations allowed) falls back to the exact columns."""
     system = compile_system(load_train(MODELS / "planetary_set.toml", overrides))
     exact = cyclic_orbit(system, 512, preconditioned=False)
     full = periodic_orbit(kernel_system(system), reduction(system), 512, system.period.period)
@@ -81,7 +81,8 @@ def test_magnus_map_converges_at_fourth_order():
     expand, project = state_basis(basis)
     steps = 64 * 16
     reference = project @ _columns(kernel, expand, steps, length / steps)[:, :-1]
-    errors = [np.abs(magnus_map(system, basis, 0.0, length, pieces).jacobian - reference).max() for pieces in (16, 32, 64)]
+    errors = [np.abs(magnus_map(system, basis, 0.0, length, pieces).jacobian - reference).max()
+              for pieces in (16, 32, 64)]
     ratios = [errors[0] / errors[1], errors[1] / errors[2]]
     assert all(16 * 0.6 < r < 16 * 1.4 for r in ratios), (errors, ratios)
     rng = np.random.default_rng(5)

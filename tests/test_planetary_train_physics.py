@@ -80,8 +80,9 @@ def test_carrier_frame_terms_split_each_bearing_mode_by_the_carrier_speed(tmp_pa
 def test_train_path_reproduces_the_standalone_set(tmp_path):
     """Consistency (not physics): the star set (carrier held) compiled into the train and phase A's standalone
     Lin & Parker system of the same set give the same periodic response (mesh deflections of every mesh, 1e-9) and
-    Floquet multipliers (1e-5: the train's are the Magnus map's). (With the carrier turning the two differ at 1e-4: phase A holds the carrier at its nominal
-    speed, the train the mass-weighted rigid rotation, which Lin & Parker's centripetal and Coriolis terms see.)"""
+    Floquet multipliers (1e-5: the train's are the Magnus map's). (With the carrier turning the two differ at 1e-4:
+    phase A holds the carrier at its nominal speed, the train the mass-weighted rigid rotation, which Lin & Parker's
+    centripetal and Coriolis terms see.)"""
     from gearmj.lumped.shooting import periodic_steady_state
     from gearmj.planetary.system import planetary_system
 
