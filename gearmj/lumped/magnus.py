@@ -57,21 +57,20 @@ def reduced_coefficients(system: TrainSystem, basis: Reduction, times: np.ndarra
     out[:, r:2 * r, :r] = -weighted @ stiffness @ e
     out[:, r:2 * r, r:2 * r] = -weighted @ damping @ e
     out[:, r:2 * r, -1] = weighted @ system.lumped_loads
-    columns, rows = np.zeros((3, len(times), r, len(system.meshes))), np.zeros((len(system.meshes), r))
+    columns = np.zeros((3, len(system.meshes), len(times), r))     # K, C, F columns of every mesh at the times
+    rows = np.zeros((len(system.meshes), r))
     for m, mesh in enumerate(system.meshes):
-        select = np.zeros((mesh.rows, system.size))
-        select[:, list(mesh.indices)] = mesh.selection
+        indices = list(mesh.indices)
         *nodes, g = spur_node_loads(mesh)
-        rows[m] = e.T @ (select.T @ g)                  # delta in the relative coordinates
+        rows[m] = e[indices].T @ (mesh.selection.T @ g)            # delta in the relative coordinates
+        lifted = np.stack(nodes) @ (weighted[:, indices] @ mesh.selection.T).T   # (3, P, r) at the table nodes
         x = (mesh.roll_speed * times + mesh.roll_offset) / mesh.table_pitch * mesh.nodes
         j0 = np.floor(x).astype(np.int64) % mesh.nodes
-        w = (x - np.floor(x))[:, None]
-        for k, node in enumerate(nodes):  # K, C, F columns at the table nodes in the relative coordinates, blended
-            lifted = node @ (weighted @ select.T).T
-            columns[k, :, :, m] = (1.0 - w) * lifted[j0] + w * lifted[(j0 + 1) % mesh.nodes]
-    out[:, r:2 * r, :r] -= columns[0] @ rows
-    out[:, r:2 * r, r:2 * r] -= columns[1] @ rows
-    out[:, r:2 * r, -1] += columns[2].sum(axis=2)
+        w = (x - np.floor(x))[None, :, None]
+        columns[:, m] = (1.0 - w) * lifted[:, j0] + w * lifted[:, (j0 + 1) % mesh.nodes]
+    out[:, r:2 * r, :r] -= columns[0].transpose(1, 2, 0) @ rows
+    out[:, r:2 * r, r:2 * r] -= columns[1].transpose(1, 2, 0) @ rows
+    out[:, r:2 * r, -1] += columns[2].sum(axis=0)
     return out
 
 
@@ -123,9 +122,17 @@ def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: floa
     scale = _balance(ends[0])
     # single precision from here: the map only preconditions (GMRES removes its 1e-6), and the stacked 41 x 41
     # products run 4-5x faster
-    ends = (ends * (scale[None, None, :] / scale[None, :, None])).astype(np.float32)
-    first, change = ends[:-1], np.diff(ends, axis=0)
-    omega = h * (first + 0.5 * change) + (h * h / 12.0) * (change @ first - first @ change)
+    ends *= scale[None, None, :] / scale[None, :, None]
+    ends = ends.astype(np.float32)
+    first = ends[:-1]
+    change = ends[1:] - first
+    omega = change @ first  # in place from here: fresh temporaries of ~1 MB fault their pages in on every call
+    omega -= first @ change
+    omega *= h * h / 12.0
+    change *= 0.5 * h
+    omega += change
+    np.multiply(first, h, out=change)
+    omega += change
     steps = _exponentials(omega)
     total = _product(steps).astype(float) * scale[:, None] / scale[None, :]
     return MagnusMap(total[:-1, :-1], total[:-1, -1], steps, ends, scale, length)
@@ -142,20 +149,27 @@ def _exponentials(omega: np.ndarray) -> np.ndarray:
     """exp of every matrix of the stack (k, m, m): Taylor to degree 8 in Paterson-Stockmeyer form after scaling to
     a 1-norm <= 1/2 (truncation 0.5^9 / 9! = 5e-9 relative), then squaring. Entries below 1e-12 of the largest are
     dropped: their powers would be subnormal single-precision numbers, which make the products several times slower."""
-    omega = np.where(np.abs(omega) < 1e-12 * np.abs(omega).max(), 0.0, omega).astype(omega.dtype)  # no subnormals
+    omega[np.abs(omega) < 1e-12 * np.abs(omega).max()] = 0.0  # no subnormals (``omega`` is overwritten)
     norm = float(np.abs(omega).sum(axis=1).max())
     squarings = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
-    a = omega / 2.0 ** squarings
-    diagonal = np.arange(a.shape[-1])  # (float32 in, float32 out)
+    a = omega
+    a *= 2.0 ** -squarings
+    diagonal = np.arange(a.shape[-1])
     a2 = a @ a
     a3, a4 = a2 @ a, a2 @ a2
-    high = a / 120.0 + a2 / 720.0 + a3 / 5040.0 + a4 / 40320.0
+    high, scratch = a4 / 40320.0, np.empty_like(a)
+    for power, factor in ((a3, 5040.0), (a2, 720.0), (a, 120.0)):
+        np.divide(power, factor, out=scratch)
+        high += scratch
     high[:, diagonal, diagonal] += 1.0 / 24.0
-    out = a4 @ high
-    out += a + a2 / 2.0 + a3 / 6.0
+    out = np.matmul(a4, high, out=scratch)
+    out += a
+    for power, factor in ((a2, 2.0), (a3, 6.0)):
+        np.divide(power, factor, out=high)
+        out += high
     out[:, diagonal, diagonal] += 1.0
     for _ in range(squarings):
-        out = out @ out
+        out, high = np.matmul(out, out, out=high), out
     return out
 
 
