@@ -52,23 +52,25 @@ def _csr(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return indptr, cols.astype(np.int64), np.ascontiguousarray(matrix[rows, cols])
 
 
-def kernel_system(system: TrainSystem, phase: str = "nominal", torques: np.ndarray | None = None) -> KernelSystem:
+def kernel_system(system: TrainSystem, phase: str = "nominal", torques: np.ndarray | None = None, basis=None
+                  ) -> KernelSystem:
     """Pack ``system`` for the kernel; ``phase`` as :func:`gearmj.system.compiled.pack_meshes`, ``torques`` (n,)
-    replaces the system's constant loads (a run-up's base loads)."""
+    replaces the system's constant loads (a run-up's base loads); ``basis``: its ready reduction, if the caller has
+    it (the rigid rotation of a turning carrier)."""
     stiffness, damping = constant_matrices(system)
     torques = system.lumped_loads if torques is None else torques
     return KernelSystem(system, 1.0 / system.mass, _csr(stiffness), _csr(damping), np.asarray(torques, dtype=float),
-                        pack_meshes(system, phase=phase), rigid_hold(system))
+                        pack_meshes(system, phase=phase), rigid_hold(system, basis))
 
 
-def rigid_hold(system: TrainSystem) -> tuple[np.ndarray, np.ndarray]:
+def rigid_hold(system: TrainSystem, basis=None) -> tuple[np.ndarray, np.ndarray]:
     """(r, M r / r.M r) of the rigid rotation r for a train with a turning planet carrier (module docstring), else
     two empty arrays."""
     if not any(part.turning for part in system.planetary):
         return np.zeros(0), np.zeros(0)
     from gearmj.system import reduction
 
-    rigid = reduction(system).rigid
+    rigid = (reduction(system) if basis is None else basis).rigid
     weighted = system.mass * rigid
     return rigid, weighted / (rigid @ weighted)
 

@@ -106,7 +106,8 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
     count = symmetry.planets
     if steps % count:
         raise ValueError(f"steps = {steps} must be a multiple of the {count} planets")
-    kernel, basis = kernel_system(system), reduction(system)
+    basis = reduction(system)
+    kernel = kernel_system(system, basis=basis)
     expand, project = state_basis(basis)
     state_turn = scipy.linalg.block_diag(symmetry.turn, symmetry.turn)
     h = system.period.period / steps

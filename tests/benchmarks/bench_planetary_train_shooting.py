@@ -143,7 +143,7 @@ def main() -> None:
           f"({min(steps)}-{max(steps)} steps per mesh cycle)")
     labels = {"shooting": "shooting (full period, kernel)", "dense": "shooting (full period, dense form)",
               "symmetric": "shooting (cyclic symmetry, T/N)",
-              "krylov": "same, Magnus-preconditioned GMRES (engine)",
+              "krylov": "same, Magnus start + correction (engine)",
               "static": "time integration from the static state", "quasi-static": "time from the quasi-static state",
               "previous": "time from the previous speed's orbit"}
     for key, label in labels.items():
@@ -152,7 +152,7 @@ def main() -> None:
     for base in ("static", "quasi-static", "previous"):
         print(f"ratio time ({base}) / shooting: kernel {times[base] / times['shooting']:.1f}x, dense "
               f"{times[base] / times['dense']:.1f}x, cyclic symmetry {times[base] / times['symmetric']:.1f}x, "
-              f"Magnus + GMRES {times[base] / times['krylov']:.1f}x")
+              f"Magnus {times[base] / times['krylov']:.1f}x")
 
 
 if __name__ == "__main__":
