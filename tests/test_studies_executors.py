@@ -80,3 +80,21 @@ def test_sweep_with_two_jobs_gives_the_json_of_the_serial_sweep(capsys):
     assert parallel == serial
     assert np.allclose(*phases, rtol=0, atol=1e-14)  # stored as amplitude and phase
     assert len(serial["values"]) == 12 and len(serial["harmonics"]["dte_m"][0]) == 3
+
+
+def test_dask_study_workers_pause_the_profiler_and_get_it_back(request):
+    """The study's worker plugin (gearmj.studies.dask_worker) pauses Dask's statistical profiler and restores
+    glibc's default-process malloc thresholds while the study runs, and gives the workers their settings back
+    when it ends (a shared cluster). Consistency check of the set-up, not physics."""
+    distributed = pytest.importorskip("distributed")
+    from gearmj.studies.dask_worker import StudyWorker
+
+    def profiling(dask_worker):
+        return [dask_worker.periodic_callbacks[key].is_running() for key in ("profile", "profile-cycle")]
+
+    with distributed.Client(request.getfixturevalue("cluster").scheduler_address) as client:
+        assert all(all(state) for state in client.run(profiling).values())
+        with Dask(client.scheduler.address):
+            assert StudyWorker.name in client.run(lambda dask_worker: list(dask_worker.plugins)).popitem()[1]
+            assert not any(any(state) for state in client.run(profiling).values())
+        assert all(all(state) for state in client.run(profiling).values())

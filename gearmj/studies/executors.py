@@ -11,7 +11,9 @@ each batch's rows as soon as that batch is done (in completion order; the study 
 * :class:`Dask` -- a Dask distributed cluster at ``scheduler`` (``tcp://host:8786``), or a
   ``LocalCluster`` of ``workers`` processes with one thread each when no address is given. Workers
   must be processes, not threads: MuJoCo's callbacks are process-global, and gearmj caps BLAS per
-  process. gearmj must be importable on the workers (same version; checked before the study).
+  process. gearmj must be importable on the workers (same version; checked before the study). While the
+  study runs, its workers use a default process's malloc thresholds and no statistical profiler
+  (:mod:`gearmj.studies.dask_worker`: Dask's defaults cost 1.6-1.9x the CPU per variant).
 """
 
 from __future__ import annotations
@@ -150,6 +152,9 @@ class Dask:
             raise ModelError(f"--scheduler {self.scheduler!r}: cannot connect to a Dask scheduler there ({exc}).") \
                 from None
         self.workers = self._check_workers()
+        from gearmj.studies.dask_worker import StudyWorker
+
+        self._client.register_plugin(StudyWorker(), name=StudyWorker.name)
         return self
 
     def _check_workers(self) -> int:
@@ -173,6 +178,12 @@ class Dask:
         return len(infos)
 
     def __exit__(self, *exc) -> None:
+        from gearmj.studies.dask_worker import StudyWorker
+
+        try:  # a shared cluster's workers get their own settings back
+            self._client.unregister_worker_plugin(StudyWorker.name)
+        except Exception:  # noqa: BLE001 (a worker gone or the scheduler unreachable: nothing to restore there)
+            pass
         self._client.close()
         if self._cluster is not None:
             self._cluster.close()

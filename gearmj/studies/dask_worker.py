@@ -1,0 +1,68 @@
+"""What a Dask worker undoes of Dask's defaults while it runs a study (a worker plugin, registered by the study).
+
+Measured on the 2000-variant benchmark (docs/studies.md; the task thread's CPU and page faults per variant
+inside the worker): a Dask worker spent 1.6-1.9x the CPU of a serial variant, for two
+Dask defaults meant for data-frame work, not for many small numpy solves:
+
+* the nanny starts each worker with ``MALLOC_TRIM_THRESHOLD_=65536`` (``distributed.nanny.pre-spawn-environ``).
+  Setting any glibc malloc threshold also freezes the mmap threshold at 128 KiB, so every array above it is a
+  fresh ``mmap`` given back to the OS when freed: ~2400 page faults and 3.5-4.5 ms of system time per variant
+  of ~7 ms (a serial process: ~100 faults, 0.3 ms);
+* the statistical profiler samples the task thread's stack every 10 ms (``distributed.worker.profile``):
+  ~1 ms of CPU per variant, and it takes the GIL from the task.
+
+:class:`StudyWorker` sets glibc's thresholds to the values its own dynamic rule reaches in a default process
+(mmap 32 MiB, the rule's ceiling on 64-bit; trim twice that) and pauses the profiler; ``teardown`` (the study
+unregisters the plugin when it ends) restores both, so a shared cluster's workers go back to their settings.
+Neither changes a number: results stay bit-identical.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+
+from distributed.diagnostics.plugin import WorkerPlugin
+
+#: glibc ``mallopt`` options (malloc.h)
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+#: glibc's defaults and the ceiling of its dynamic mmap threshold on 64-bit (DEFAULT_MMAP_THRESHOLD_MAX), bytes
+DEFAULT_MMAP_THRESHOLD, DYNAMIC_MMAP_CEILING = 128 * 1024, 32 * 1024 * 1024
+#: the worker's periodic callbacks of Dask's statistical profiler
+PROFILER = ("profile", "profile-cycle")
+
+
+def mallopt(option: int, value: int) -> bool:
+    """glibc ``mallopt(option, value)``; False where there is no glibc (macOS, musl without it)."""
+    try:
+        return bool(ctypes.CDLL(None).mallopt(option, value))
+    except (OSError, AttributeError):
+        return False
+
+
+class StudyWorker(WorkerPlugin):
+    """Worker plugin of a study: default-process malloc thresholds, no statistical profiler (module docstring)."""
+
+    name = "gearmj-study"
+
+    def __init__(self) -> None:
+        self._paused: list = []
+        self._trim: str | None = None
+
+    def setup(self, worker) -> None:
+        self._trim = os.environ.get("MALLOC_TRIM_THRESHOLD_")
+        if self._trim is not None:
+            mallopt(M_MMAP_THRESHOLD, DYNAMIC_MMAP_CEILING)
+            mallopt(M_TRIM_THRESHOLD, 2 * DYNAMIC_MMAP_CEILING)
+        callbacks = getattr(worker, "periodic_callbacks", {})
+        self._paused = [callbacks[key] for key in PROFILER if key in callbacks and callbacks[key].is_running()]
+        for callback in self._paused:
+            callback.stop()
+
+    def teardown(self, worker) -> None:
+        if self._trim is not None:
+            mallopt(M_TRIM_THRESHOLD, int(self._trim))
+            mallopt(M_MMAP_THRESHOLD, DEFAULT_MMAP_THRESHOLD)
+        for callback in self._paused:
+            callback.start()
+        self._paused = []
