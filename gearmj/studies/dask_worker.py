@@ -15,6 +15,11 @@ Dask defaults meant for data-frame work, not for many small numpy solves:
 (mmap 32 MiB, the rule's ceiling on 64-bit; trim twice that) and pauses the profiler; ``teardown`` (the study
 unregisters the plugin when it ends) restores both, so a shared cluster's workers go back to their settings.
 Neither changes a number: results stay bit-identical.
+
+A ``LocalCluster`` started by the study also runs with :data:`QUIET` (Dask's diagnostics and monitors at 1-2 s
+instead of 20-500 ms): an idle 2-worker cluster took 7.6 % of a core for them, 1.7 % so, on a machine whose
+two cores run the two workers. For a cluster of your own, set the same keys in its Dask configuration
+(e.g. ``DASK_DISTRIBUTED__ADMIN__TICK__INTERVAL=1s``; docs/studies.md).
 """
 
 from __future__ import annotations
@@ -28,6 +33,19 @@ from distributed.diagnostics.plugin import WorkerPlugin
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
 #: glibc's defaults and the ceiling of its dynamic mmap threshold on 64-bit (DEFAULT_MMAP_THRESHOLD_MAX), bytes
 DEFAULT_MMAP_THRESHOLD, DYNAMIC_MMAP_CEILING = 128 * 1024, 32 * 1024 * 1024
+#: Dask configuration of a study's LocalCluster: event-loop tick check (20 ms), dashboard metrics (0.5 s),
+#: worker memory monitor (0.1 s), work stealing (0.1 s) at 1-2 s
+QUIET = {"distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "2s",
+         "distributed.worker.memory.monitor-interval": "1s", "distributed.scheduler.work-stealing-interval": "1s"}
+
+
+def environment(config: dict[str, str]) -> dict[str, str]:
+    """``config`` as the environment variables Dask reads (``DASK_DISTRIBUTED__ADMIN__TICK__INTERVAL``, ...), for
+    ``dask scheduler`` and ``dask worker`` processes of your own."""
+    return {"DASK_" + "__".join(part.upper().replace("-", "_") for part in key.split(".")): value
+            for key, value in config.items()}
+
+
 #: the worker's periodic callbacks of Dask's statistical profiler
 PROFILER = ("profile", "profile-cycle")
 

@@ -139,10 +139,15 @@ class Dask:
         import logging
 
         distributed = _distributed()
+        import dask
+
+        from gearmj.studies.dask_worker import QUIET, StudyWorker
+
         if self.scheduler is None:
-            self._cluster = distributed.LocalCluster(n_workers=self.workers or cpu_count(), threads_per_worker=1,
-                                                     processes=True, dashboard_address=None,
-                                                     silence_logs=logging.ERROR)
+            with dask.config.set(QUIET):  # the scheduler here and the workers read it as they start
+                self._cluster = distributed.LocalCluster(n_workers=self.workers or cpu_count(), threads_per_worker=1,
+                                                         processes=True, dashboard_address=None,
+                                                         silence_logs=logging.ERROR)
             address = self._cluster
         else:
             address = self.scheduler
@@ -152,8 +157,6 @@ class Dask:
             raise ModelError(f"--scheduler {self.scheduler!r}: cannot connect to a Dask scheduler there ({exc}).") \
                 from None
         self.workers = self._check_workers()
-        from gearmj.studies.dask_worker import StudyWorker
-
         self._client.register_plugin(StudyWorker(), name=StudyWorker.name)
         return self
 
