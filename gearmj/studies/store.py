@@ -4,7 +4,9 @@ Finished rows are written as small Parquet parts (``part-<n>.parquet``, written 
 renamed, so a part is either whole or absent: a study killed at any moment leaves readable results).
 At the end of a study the parts are merged into ``results.parquet``, sorted by plan order. Reading
 takes every part, and where a variant appears twice (a part merged while the merge was interrupted)
-keeps one row. The schema metadata holds the unit of every column (``gearmj.units``, also on each
+keeps one row. A file is never changed once it has its name, so the store keeps the tables it wrote or read
+(by path) and reads from disk only the files it has not seen: the merge does not read back this run's parts.
+The schema metadata holds the unit of every column (``gearmj.units``, also on each
 field as ``unit``), the plan (``gearmj.plan``) and the gearmj version; pandas, polars, DuckDB, Dask and
 pyarrow read the directory as one table.
 """
@@ -51,6 +53,7 @@ class ResultStore:
         pa = _pyarrow()
         self.path = None if path is None else Path(path)
         self._memory: list = []
+        self._seen: dict[Path, Any] = {}   # path -> its table (as stored: files are immutable once named)
         if self.path is not None and self.path.exists() and not self.path.is_dir():
             raise ModelError(f"study output {str(self.path)!r} is a file; give a directory for the results.")
         fields = [pa.field(name, arrow_type(kind), metadata={"unit": units.get(name, "")})
@@ -82,14 +85,20 @@ class ResultStore:
         self.path.mkdir(parents=True, exist_ok=True)
         target = self.path / f"part-{self._next:06d}.parquet"
         self._next += 1
+        self._write(table, target)
+
+    def _write(self, table, target: Path) -> None:
         _write_atomic(table, target)
+        self._seen[target] = table
 
     def read(self):
         """Every stored row (one per variant id), as a pyarrow Table with this store's schema."""
         pa = _pyarrow()
         tables = list(self._memory)
         for path in self.files():
-            table = pa.parquet.read_table(path)
+            if path not in self._seen:
+                self._seen[path] = pa.parquet.read_table(path)
+            table = self._seen[path]
             tables.append(table.select([n for n in self.schema.names if n in table.column_names]))
         if not tables:
             return self.schema.empty_table()
@@ -106,9 +115,10 @@ class ResultStore:
         ids = table.column("variant").to_pylist()
         positions = pa.array([order.get(i, len(order)) for i in ids])
         table = table.take(pa.compute.sort_indices(positions))
-        _write_atomic(table, self.path / MERGED)
+        self._write(table, self.path / MERGED)
         for path in parts:
             path.unlink()
+            self._seen.pop(path, None)
 
 
 def conform(table, schema):

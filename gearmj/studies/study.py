@@ -175,12 +175,12 @@ def run_study(plan: StudyPlan | str | Path, out: str | Path | None = None, *, re
     planned: dict[str, PlannedVariant] = {}
     for item in items:
         planned.setdefault(item.variant.id, item)
-    stored = store.read()
-    if len(stored) and not resume:
+    stored = store.read() if store.files() else None   # a new study starts without pyarrow's tables (and pandas)
+    if stored is not None and len(stored) and not resume:
         raise ModelError(f"study output {str(out)!r} already holds {len(stored)} variant results; pass --resume "
                          "(resume=True) to continue the study, or choose another output directory.")
-    done = done_variants(stored, retry_failed) & set(planned)
-    foreign = len(set(stored.column("variant").to_pylist()) - set(planned))
+    done = set() if stored is None else done_variants(stored, retry_failed) & set(planned)
+    foreign = 0 if stored is None else len(set(stored.column("variant").to_pylist()) - set(planned))
     warnings = [f"{foreign} stored variants belong to another plan (kept in {out}, not in this study's table)."] \
         if foreign else []
     pending = [item for key, item in planned.items() if key not in done]
