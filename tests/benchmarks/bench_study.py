@@ -7,11 +7,15 @@ process per configuration, the way a user runs it, timed the same way for every 
 * serial;
 * --jobs 2 (local processes);
 * --scheduler (Dask: a scheduler and 2 single-threaded workers started once with the `dask` command, as on
-  a real cluster, and warmed by one study before the rounds);
+  a real cluster, with the Dask settings docs/studies.md recommends for study clusters, and warmed by one
+  study before the rounds);
 * --dask --jobs 2 (a LocalCluster started by the study; its start is part of the time).
 
 Configurations alternate in rounds (each round in a rotated order), so a change of the machine's load hits
-all of them; the best round of each is compared. Reported: process wall time (with Python's imports),
+all of them; the best round of each is compared, and every round's ratios are printed with the load
+average (1 min) at its start: on a shared 2-core machine the wall-time ratios mean little above a load of
+~1, while the CPU per variant (study process, its workers, the Dask scheduler and nannies) does not depend
+on the load much. Reported: process wall time (with Python's imports),
 the study's own time (from its JSON: pilot, executor start, variants), variants per second, the ratios,
 the CPU seconds of the study and its workers (and so the share of the machine each configuration got:
 on a machine shared with other work, a parallel run cannot beat its share), the cost per variant next to
@@ -63,8 +67,12 @@ def environment() -> dict[str, str]:
 
 def start_cluster(directory: Path) -> tuple[str, list[subprocess.Popen]]:
     """A Dask scheduler and 2 single-threaded workers, as on a real cluster; returns (address, processes)."""
+    from gearmj.studies.dask_worker import QUIET
+    from gearmj.studies.dask_worker import environment as dask_environment
+
     scheduler_file = directory / "scheduler.json"
-    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": environment()}
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL,
+             "env": environment() | dask_environment(QUIET)}
     scheduler = subprocess.Popen(["dask", "scheduler", "--scheduler-file", str(scheduler_file), "--no-dashboard",
                                   "--port", "0"], **quiet)
     for _ in range(600):
@@ -97,10 +105,12 @@ def tree_cpu(processes: list[subprocess.Popen]) -> float:
     return total
 
 
-def run(plan: Path, out: Path, options: list[str], cluster: list[subprocess.Popen]) -> tuple[float, float, dict]:
-    """One `gearmj study` process: (process wall time, CPU seconds of the study and its workers, its JSON)."""
+def run(plan: Path, out: Path, options: list[str], cluster: list[subprocess.Popen]) -> tuple[float, float, dict, float]:
+    """One `gearmj study` process: (process wall time, CPU seconds of the study and its workers, its JSON, the
+    1-min load average before it)."""
     import resource
 
+    load = os.getloadavg()[0]
     before, cluster_before = resource.getrusage(resource.RUSAGE_CHILDREN), tree_cpu(cluster)
     start = time.perf_counter()
     done = subprocess.run([sys.executable, "-m", "gearmj.cli", "study", str(plan), "--out", str(out), "--json",
@@ -110,7 +120,7 @@ def run(plan: Path, out: Path, options: list[str], cluster: list[subprocess.Pope
     cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
     if "--scheduler" in options:  # the workers are the cluster's processes, not children of the study
         cpu += tree_cpu(cluster) - cluster_before
-    return wall, cpu, json.loads(done.stdout)
+    return wall, cpu, json.loads(done.stdout), load
 
 
 def single_run_cost() -> float:
@@ -159,7 +169,7 @@ def main() -> None:
                    "dask local": ["--dask", "--jobs", "2"]}
         load_before = os.getloadavg()
         baseline = single_run_cost()
-        results: dict[str, list[tuple[float, float, dict]]] = {name: [] for name in configs}
+        results: dict[str, list[tuple[float, float, dict, float]]] = {name: [] for name in configs}
         try:
             run(plan, tmp / "warm", [], cluster)     # numba cache written, files in the page cache
             cold = run(plan, tmp / "cold", ["--scheduler", address], cluster)   # fresh workers import gearmj once
@@ -182,26 +192,34 @@ def main() -> None:
         print(f"one steady-state run (run_lumped, best of 20): {1e3 * baseline:.2f} ms")
         print(f"first study on the fresh Dask workers (imports, numba): {cold[0]:.2f} s process, "
               f"{cold[2]['elapsed_s']:.2f} s study (not in the table: a cluster keeps its workers)")
-        print(f"{'configuration':>16} {'process s':>10} {'study s':>8} {'start s':>8} {'CPU s':>7} {'cores':>6} "
-              f"{'variants/s':>11} {'ms/variant':>11} {'x 1 run':>8} {'max diff':>9}")
-        for name, (wall, cpu, payload) in best.items():
-            index = results[name].index((wall, cpu, payload))
+        print(f"{'configuration':>16} {'load':>5} {'process s':>10} {'study s':>8} {'start s':>8} {'CPU s':>7} "
+              f"{'cores':>6} {'variants/s':>11} {'ms/variant':>11} {'x 1 run':>8} {'CPU ms/var':>11} {'max diff':>9}")
+        for name, (wall, cpu, payload, load) in best.items():
+            index = results[name].index((wall, cpu, payload, load))
             reference = tmp / f"serial_{results['serial'].index(best['serial'])}"
             other = tmp / f"{name.replace(' ', '_')}_{index}"
             per_variant = wall / variants
-            print(f"{name:>16} {wall:10.2f} {payload['elapsed_s']:8.2f} {payload['startup_s']:8.2f} {cpu:7.1f} "
-                  f"{cpu / wall:6.2f} {variants / wall:11.1f} {1e3 * per_variant:11.3f} {per_variant / baseline:8.2f} "
-                  f"{largest_difference(reference, other):9.1e}")
+            print(f"{name:>16} {load:5.2f} {wall:10.2f} {payload['elapsed_s']:8.2f} {payload['startup_s']:8.2f} "
+                  f"{cpu:7.1f} {cpu / wall:6.2f} {variants / wall:11.1f} {1e3 * per_variant:11.3f} "
+                  f"{per_variant / baseline:8.2f} {1e3 * cpu / variants:11.3f} {largest_difference(reference, other):9.1e}")
         serial, jobs, dask = best["serial"], best["jobs 2"], best["dask scheduler"]
         print(f"throughput ratios (process wall): jobs 2 / serial {serial[0] / jobs[0]:.2f}x, "
               f"dask scheduler / jobs 2 {jobs[0] / dask[0]:.2f}x, dask local / jobs 2 {jobs[0] / best['dask local'][0]:.2f}x")
         print(f"throughput ratios (study time): jobs 2 / serial {serial[2]['elapsed_s'] / jobs[2]['elapsed_s']:.2f}x, "
               f"dask scheduler / jobs 2 {jobs[2]['elapsed_s'] / dask[2]['elapsed_s']:.2f}x")
         print(f"CPU per variant relative to serial (parallel overhead): jobs 2 {jobs[1] / serial[1]:.2f}, "
-              f"dask scheduler {dask[1] / serial[1]:.2f}; 'cores' is CPU s / process s, the share of the "
-              f"machine the configuration got")
+              f"dask scheduler {dask[1] / serial[1]:.2f}, dask local {best['dask local'][1] / serial[1]:.2f}; "
+              f"'cores' is CPU s / process s, the share of the machine the configuration got")
         print("every round (process s, CPU s):", {name: [(round(r[0], 2), round(r[1], 1)) for r in runs]
                                                   for name, runs in results.items()})
+        for index in range(args.rounds):
+            serial, jobs, dask, local = (results[name][index] for name in configs)
+            print(f"round {index + 1}, load {min(r[3] for r in (serial, jobs, dask, local)):.2f}-"
+                  f"{max(r[3] for r in (serial, jobs, dask, local)):.2f}: jobs 2 / serial {serial[0] / jobs[0]:.2f}x "
+                  f"(study time {serial[2]['elapsed_s'] / jobs[2]['elapsed_s']:.2f}x), dask scheduler / jobs 2 "
+                  f"{jobs[0] / dask[0]:.2f}x, dask local / jobs 2 {jobs[0] / local[0]:.2f}x; CPU per variant / serial: "
+                  f"jobs 2 {jobs[1] / serial[1]:.2f}, dask scheduler {dask[1] / serial[1]:.2f}, "
+                  f"dask local {local[1] / serial[1]:.2f}")
 
 
 if __name__ == "__main__":
