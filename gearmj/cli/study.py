@@ -54,7 +54,9 @@ def run(args) -> int:
     from gearmj.studies.executors import executor_for
     from gearmj.studies.plan import read_plan
     from gearmj.studies.study import default_responses, run_study
+    from gearmj.studies.worker import worker_malloc
 
+    worker_malloc()  # this process runs variants too (serial, the pilot): the workers' malloc thresholds
     plan = read_plan(args.plan, tuple(args.overrides))
     executor = executor_for(args.jobs, args.scheduler, args.dask)
     with terminate_as_interrupt():

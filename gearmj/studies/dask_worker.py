@@ -1,8 +1,8 @@
 """What a Dask worker undoes of Dask's defaults while it runs a study (a worker plugin, registered by the study).
 
 Measured on the 2000-variant benchmark (docs/studies.md; the task thread's CPU and page faults per variant
-inside the worker): a Dask worker spent 1.6-1.9x the CPU of a serial variant, for two
-Dask defaults meant for data-frame work, not for many small numpy solves:
+inside the worker): a Dask worker spent 1.6-1.9x the CPU of a serial variant, for two Dask defaults meant
+for data-frame work, not for many small numpy solves:
 
 * the nanny starts each worker with ``MALLOC_TRIM_THRESHOLD_=65536`` (``distributed.nanny.pre-spawn-environ``).
   Setting any glibc malloc threshold also freezes the mmap threshold at 128 KiB, so every array above it is a
@@ -11,9 +11,10 @@ Dask defaults meant for data-frame work, not for many small numpy solves:
 * the statistical profiler samples the task thread's stack every 10 ms (``distributed.worker.profile``):
   ~1 ms of CPU per variant, and it takes the GIL from the task.
 
-:class:`StudyWorker` sets glibc's thresholds to the values its own dynamic rule reaches in a default process
-(mmap 32 MiB, the rule's ceiling on 64-bit; trim twice that) and pauses the profiler; ``teardown`` (the study
-unregisters the plugin when it ends) restores both, so a shared cluster's workers go back to their settings.
+:class:`StudyWorker` sets glibc's thresholds as every study process has them
+(:func:`gearmj.studies.worker.worker_malloc`: mmap 32 MiB, the ceiling of glibc's dynamic rule on 64-bit;
+trim twice that) and pauses the profiler; ``teardown`` (the study unregisters the plugin when it ends)
+restores both where Dask had set them, so a shared cluster's workers go back to their settings.
 Neither changes a number: results stay bit-identical.
 
 A ``LocalCluster`` started by the study also runs with :data:`QUIET` (Dask's diagnostics and monitors at 1-2 s
@@ -24,15 +25,12 @@ two cores run the two workers. For a cluster of your own, set the same keys in i
 
 from __future__ import annotations
 
-import ctypes
 import os
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
-#: glibc ``mallopt`` options (malloc.h)
-M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
-#: glibc's defaults and the ceiling of its dynamic mmap threshold on 64-bit (DEFAULT_MMAP_THRESHOLD_MAX), bytes
-DEFAULT_MMAP_THRESHOLD, DYNAMIC_MMAP_CEILING = 128 * 1024, 32 * 1024 * 1024
+from gearmj.studies.worker import DEFAULT_MMAP_THRESHOLD, M_MMAP_THRESHOLD, M_TRIM_THRESHOLD, mallopt, worker_malloc
+
 #: Dask configuration of a study's LocalCluster: event-loop tick check (20 ms), dashboard metrics (0.5 s),
 #: worker memory monitor (0.1 s), work stealing (0.1 s) at 1-2 s
 QUIET = {"distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "2s",
@@ -50,16 +48,8 @@ def environment(config: dict[str, str]) -> dict[str, str]:
 PROFILER = ("profile", "profile-cycle")
 
 
-def mallopt(option: int, value: int) -> bool:
-    """glibc ``mallopt(option, value)``; False where there is no glibc (macOS, musl without it)."""
-    try:
-        return bool(ctypes.CDLL(None).mallopt(option, value))
-    except (OSError, AttributeError):
-        return False
-
-
 class StudyWorker(WorkerPlugin):
-    """Worker plugin of a study: default-process malloc thresholds, no statistical profiler (module docstring)."""
+    """Worker plugin of a study: a study process's malloc thresholds, no statistical profiler (module docstring)."""
 
     name = "gearmj-study"
 
@@ -68,10 +58,8 @@ class StudyWorker(WorkerPlugin):
         self._trim: str | None = None
 
     def setup(self, worker) -> None:
-        self._trim = os.environ.get("MALLOC_TRIM_THRESHOLD_")
-        if self._trim is not None:
-            mallopt(M_MMAP_THRESHOLD, DYNAMIC_MMAP_CEILING)
-            mallopt(M_TRIM_THRESHOLD, 2 * DYNAMIC_MMAP_CEILING)
+        self._trim = os.environ.get("MALLOC_TRIM_THRESHOLD_")   # the nanny's setting, restored at the end
+        worker_malloc()
         callbacks = getattr(worker, "periodic_callbacks", {})
         self._paused = [callbacks[key] for key in PROFILER if key in callbacks and callbacks[key].is_running()]
         for callback in self._paused:

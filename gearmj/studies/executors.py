@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from gearmj.errors import ModelError
-from gearmj.studies.worker import Batch, run_batch, worker_info
+from gearmj.studies.worker import Batch, run_batch, worker_info, worker_malloc
 
 Rows = list[dict[str, Any]]
 
@@ -61,9 +61,11 @@ class Serial:
         return "this process (serial)"
 
 
-def _ignore_interrupt() -> None:
-    """Worker initializer: Ctrl-C goes to the study, which shuts the pool down."""
+def _start_worker() -> None:
+    """Worker initializer: Ctrl-C goes to the study, which shuts the pool down; fixed malloc thresholds
+    (:func:`gearmj.studies.worker.worker_malloc`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    worker_malloc()
 
 
 #: imported once by the fork server, so that its workers start with them (a second pool starts at once)
@@ -98,7 +100,7 @@ class Processes:
 
     def __enter__(self) -> "Processes":
         context = multiprocessing.get_context(self.method) if self.method else pool_context()
-        self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_ignore_interrupt)
+        self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_start_worker)
         return self
 
     def __exit__(self, *exc) -> None:

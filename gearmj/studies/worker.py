@@ -23,6 +23,11 @@ from gearmj.studies.variants import Variant, with_settings
 
 #: the memos of this process
 _REUSE = Reuse()
+#: glibc ``mallopt`` options (malloc.h)
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+#: glibc's default mmap threshold and the ceiling its dynamic rule raises it to on 64-bit
+#: (DEFAULT_MMAP_THRESHOLD_MAX), bytes
+DEFAULT_MMAP_THRESHOLD, DYNAMIC_MMAP_CEILING = 128 * 1024, 32 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -70,6 +75,26 @@ def run_variant(base, analysis: AnalysisSpec, variant: Variant, reuse: Reuse = _
 def run_batch(batch: Batch) -> list[dict[str, Any]]:
     """Result rows of every variant of ``batch`` (the task function of every executor)."""
     return [run_variant(batch.base, batch.analysis, variant) for variant in batch.variants]
+
+
+def mallopt(option: int, value: int) -> bool:
+    """glibc ``mallopt(option, value)``; False where there is no glibc (macOS, musl)."""
+    import ctypes
+
+    try:
+        return bool(ctypes.CDLL(None).mallopt(option, value))
+    except (OSError, AttributeError):
+        return False
+
+
+def worker_malloc() -> bool:
+    """Fix glibc's malloc thresholds of a worker process at the ceiling of their dynamic rule: arrays up to
+    32 MiB come from the heap and up to 64 MiB of freed heap is kept. A variant allocates and frees a few MB of
+    arrays; with the thresholds where glibc happens to have moved them (a forked worker: ~1300 page faults and
+    2 ms of system time per ~8 ms variant, measured in tests/benchmarks/bench_study_cpu.py) or frozen at 128 KiB
+    (a Dask worker, :mod:`gearmj.studies.dask_worker`) the kernel maps and zeroes them again for every
+    variant. No number changes. False without glibc."""
+    return mallopt(M_MMAP_THRESHOLD, DYNAMIC_MMAP_CEILING) and mallopt(M_TRIM_THRESHOLD, 2 * DYNAMIC_MMAP_CEILING)
 
 
 def worker_info() -> dict[str, Any]:
