@@ -2,8 +2,8 @@
 
 The first pending variant runs in this process before any worker starts: it compiles (or loads) the
 numba kernels once, so that forked workers inherit them and the numba cache is written before other
-processes read it, and its time sets the batch size (a batch lasts about ``batch_seconds``, 0.1 s, so
-a task's overhead stays small). Finished rows are written as they arrive, at least every
+processes read it, and its time sets the batch sizes (a task lasts 0.5 s while much is left, down to 0.1 s
+at the end: :func:`batch_sizes`). Finished rows are written as they arrive, at least every
 ``flush_seconds``; an interrupted study (Ctrl-C, SIGTERM) writes what it has before it stops. Rerun
 with ``resume=True``, it skips every variant whose id is stored (failed ones too, unless
 ``retry_failed``).
@@ -11,6 +11,7 @@ with ``resume=True``, it skips every variant whose id is stored (failed ones too
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass
@@ -26,9 +27,9 @@ from gearmj.studies.store import FIXED, ResultStore, done_variants
 from gearmj.studies.variants import canonical
 from gearmj.studies.worker import Batch, run_batch
 
-#: target duration of one task, s
-BATCH_SECONDS = 0.1
-#: at least this many batches per worker when the study is large enough (load balance)
+#: duration of the shortest and the longest task, s
+BATCH_SECONDS, LONG_BATCH_SECONDS = 0.1, 0.5
+#: a task takes 1 / (this x workers) of the variants left (guided self-scheduling)
 BATCHES_PER_WORKER = 4
 
 
@@ -119,15 +120,28 @@ def make_store(plan: StudyPlan, out: str | Path | None) -> ResultStore:
     return ResultStore(out, names, units, plan_metadata(plan))
 
 
-def batches_of(plan: StudyPlan, pending: list[PlannedVariant], size: int) -> list[Batch]:
-    return [Batch(plan.base, plan.analysis, tuple(p.variant for p in pending[i:i + size]))
-            for i in range(0, len(pending), size)]
+def batches_of(plan: StudyPlan, pending: list[PlannedVariant], sizes: list[int]) -> list[Batch]:
+    """``pending`` cut into batches of ``sizes`` variants, in order."""
+    ends = list(itertools.accumulate(sizes))
+    return [Batch(plan.base, plan.analysis, tuple(p.variant for p in pending[end - size:end]))
+            for size, end in zip(sizes, ends) if end - size < len(pending)]
 
 
-def batch_size(seconds_per_variant: float, pending: int, workers: int, target: float = BATCH_SECONDS) -> int:
-    """Variants per task: about ``target`` seconds of work, with enough tasks to keep every worker busy."""
-    size = max(1, math.ceil(target / max(seconds_per_variant, 1e-6)))
-    return max(1, min(size, math.ceil(pending / (BATCHES_PER_WORKER * workers))))
+def batch_sizes(seconds_per_variant: float, pending: int, workers: int) -> list[int]:
+    """Variants per task, in order, by guided self-scheduling (Polychronopoulos & Kuck 1987): each task takes
+    1 / (:data:`BATCHES_PER_WORKER` x ``workers``) of the variants left, kept between :data:`BATCH_SECONDS` and
+    :data:`LONG_BATCH_SECONDS` of work -- long tasks while much is left (Dask's overhead per task is ~ms),
+    short ones at the end, so the workers finish together -- and never more than 1 / (BATCHES_PER_WORKER x
+    ``workers``) of the study."""
+    cost, tasks = max(seconds_per_variant, 1e-6), BATCHES_PER_WORKER * workers
+    shortest, longest = math.ceil(BATCH_SECONDS / cost), math.ceil(LONG_BATCH_SECONDS / cost)
+    balanced = math.ceil(pending / tasks)  # a small study still gives every worker several tasks
+    sizes: list[int] = []
+    while pending > 0:
+        size = min(pending, balanced, longest, max(shortest, math.ceil(pending / tasks)))
+        sizes.append(size)
+        pending -= size
+    return sizes
 
 
 class _Writer:
@@ -223,7 +237,7 @@ def _execute(plan: StudyPlan, pending: list[PlannedVariant], executor: Executor,
     """
     total, pending, cost = len(pending), list(pending), math.inf
     while pending and (writer.count == 0 or cost < 1.0) and writer.count < 2:  # the first also compiles numba
-        rows = run_batch(batches_of(plan, pending[:1], 1)[0])
+        rows = run_batch(batches_of(plan, pending[:1], [1])[0])
         cost = rows[0]["elapsed_s"]
         writer.add(rows)
         pending.pop(0)
@@ -234,8 +248,8 @@ def _execute(plan: StudyPlan, pending: list[PlannedVariant], executor: Executor,
                              unit="variant") as bar:
             writer.bar = bar
             if pending:
-                size = batch_size(cost, len(pending), executor.workers)
-                for rows in executor.run(batches_of(plan, pending, size)):
+                sizes = batch_sizes(cost, len(pending), executor.workers)
+                for rows in executor.run(batches_of(plan, pending, sizes)):
                     writer.add(rows)
     return startup
 

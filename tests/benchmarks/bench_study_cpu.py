@@ -124,7 +124,7 @@ def main() -> None:
         path.write_text(PLAN.format(model=MODEL, reliefs=args.reliefs, torques=args.torques))
         plan = read_plan(path)
     items = plan.variants()
-    batches, warm = batches_of(plan, items, args.batch), batches_of(plan, items[:4 * args.batch], args.batch)
+    batches, warm = (batches_of(plan, chosen, [args.batch] * len(chosen)) for chosen in (items, items[:4 * args.batch]))
     names = ["serial", "jobs 1", "jobs 2", "dask defaults", "dask study"]
     costs: dict[str, list[dict]] = {name: [] for name in names}
     reference, differences = None, {name: 0.0 for name in names}
