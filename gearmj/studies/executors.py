@@ -11,7 +11,9 @@ each batch's rows as soon as that batch is done (in completion order; the study 
 * :class:`Dask` -- a Dask distributed cluster at ``scheduler`` (``tcp://host:8786``), or a
   ``LocalCluster`` of ``workers`` processes with one thread each when no address is given. Workers
   must be processes, not threads: MuJoCo's callbacks are process-global, and gearmj caps BLAS per
-  process. gearmj must be importable on the workers (same version; checked before the study).
+  process. gearmj must be importable on the workers (same version; checked before the study). While the
+  study runs, its workers use a default process's malloc thresholds and no statistical profiler
+  (:mod:`gearmj.studies.dask_worker`: Dask's defaults cost 1.6-1.9x the CPU per variant).
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from gearmj.errors import ModelError
-from gearmj.studies.worker import Batch, run_batch, worker_info
+from gearmj.studies.worker import Batch, run_batch, worker_info, worker_malloc
 
 Rows = list[dict[str, Any]]
 
@@ -59,9 +61,11 @@ class Serial:
         return "this process (serial)"
 
 
-def _ignore_interrupt() -> None:
-    """Worker initializer: Ctrl-C goes to the study, which shuts the pool down."""
+def _start_worker() -> None:
+    """Worker initializer: Ctrl-C goes to the study, which shuts the pool down; fixed malloc thresholds
+    (:func:`gearmj.studies.worker.worker_malloc`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    worker_malloc()
 
 
 #: imported once by the fork server, so that its workers start with them (a second pool starts at once)
@@ -96,7 +100,7 @@ class Processes:
 
     def __enter__(self) -> "Processes":
         context = multiprocessing.get_context(self.method) if self.method else pool_context()
-        self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_ignore_interrupt)
+        self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_start_worker)
         return self
 
     def __exit__(self, *exc) -> None:
@@ -137,10 +141,15 @@ class Dask:
         import logging
 
         distributed = _distributed()
+        import dask
+
+        from gearmj.studies.dask_worker import QUIET, StudyWorker
+
         if self.scheduler is None:
-            self._cluster = distributed.LocalCluster(n_workers=self.workers or cpu_count(), threads_per_worker=1,
-                                                     processes=True, dashboard_address=None,
-                                                     silence_logs=logging.ERROR)
+            with dask.config.set(QUIET):  # the scheduler here and the workers read it as they start
+                self._cluster = distributed.LocalCluster(n_workers=self.workers or cpu_count(), threads_per_worker=1,
+                                                         processes=True, dashboard_address=None,
+                                                         silence_logs=logging.ERROR)
             address = self._cluster
         else:
             address = self.scheduler
@@ -150,6 +159,7 @@ class Dask:
             raise ModelError(f"--scheduler {self.scheduler!r}: cannot connect to a Dask scheduler there ({exc}).") \
                 from None
         self.workers = self._check_workers()
+        self._client.register_plugin(StudyWorker(), name=StudyWorker.name)
         return self
 
     def _check_workers(self) -> int:
@@ -173,6 +183,12 @@ class Dask:
         return len(infos)
 
     def __exit__(self, *exc) -> None:
+        from gearmj.studies.dask_worker import StudyWorker
+
+        try:  # a shared cluster's workers get their own settings back
+            self._client.unregister_worker_plugin(StudyWorker.name)
+        except Exception:  # noqa: BLE001 (a worker gone or the scheduler unreachable: nothing to restore there)
+            pass
         self._client.close()
         if self._cluster is not None:
             self._cluster.close()
