@@ -74,6 +74,7 @@ from gearmj.model.schema import Gear, GearPair
 FULL_AXES = ("x", "y", "z", "tx", "ty", "tz")
 #: Gauss-Legendre nodes on [0, 1] (two points: exact for the quadratic integrands of He 6.10-6.22)
 GAUSS_NODES = np.array([0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)])
+GAUSS_WEIGHTS = np.array([0.5, 0.5])
 
 
 @dataclass(frozen=True)
@@ -91,17 +92,20 @@ class LineQuadrature:
     sliding_sign: np.ndarray
 
 
-def line_quadrature(helical: HelicalGeometry, roll: np.ndarray) -> LineQuadrature:
-    """Gauss points of the contact lines of He 6.9 / 6.24 at cycle roll distances ``roll`` (m)."""
+def line_quadrature(helical: HelicalGeometry, roll: np.ndarray, nodes: np.ndarray = GAUSS_NODES,
+                    weights: np.ndarray = GAUSS_WEIGHTS) -> LineQuadrature:
+    """Gauss points of the contact lines of He 6.9 / 6.24 at cycle roll distances ``roll`` (m); ``nodes`` and
+    ``weights`` the Gauss-Legendre rule on [0, 1] of each part (default two points; the contact law of
+    :mod:`gearmj.mesh.helical_contact` slices finer)."""
     lines = helical.contact_lines(roll)
     pitch = np.clip(helical.pitch_line_x, lines.x_m, lines.x_f)
     parts = ((lines.x_m, pitch, -1.0), (pitch, lines.x_f, 1.0))
     tan_b, sin_b = math.tan(helical.base_helix_angle), math.sin(helical.base_helix_angle)
     x, weight, sign = [], [], []
     for start, end, part_sign in parts:
-        for node in GAUSS_NODES:
+        for node, share in zip(nodes, weights):
             x.append(start + node * (end - start))
-            weight.append(0.5 * (end - start) / sin_b)
+            weight.append(share * (end - start) / sin_b)
             sign.append(np.full_like(start, part_sign))
     x = np.stack(x, axis=-1)
     z = lines.z_m[..., None] + (x - lines.x_m[..., None]) / tan_b

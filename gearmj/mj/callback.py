@@ -99,7 +99,7 @@ class PythonMeshForce:
         self.system, self.addresses, self.clock, self.phase = system, addresses, clock, phase
         self.frames = frame_map(system)
         self.holds = {m.name: np.full(m.cycle.tables.shape[1] + m.contact.coast.shape[1], -1, dtype=np.int64)
-                      for m in system.meshes if m.nonlinear}
+                      for m in system.meshes if m.nonlinear and m.kind == "spur"}
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         q, q_rate = data.qpos[self.addresses], data.qvel[self.addresses]

@@ -92,7 +92,7 @@ class ContactEvents:
         self.watches = [_Watch(np.ascontiguousarray(addresses[list(m.indices)], dtype=np.int64),
                                np.ascontiguousarray(m.selection, dtype=float), m, float(m.cycle.tables[0].max()),
                                int(addresses[m.pinion_hinge]), handle.holds[m.name])
-                        for m in system.meshes if m.nonlinear]
+                        for m in system.meshes if m.nonlinear and m.kind == "spur"]  # helical: not located
         self.timestep = float(mj_model.opt.timestep)
         self.tolerance = EVENT_TOLERANCE * system.reference.period
         self.nq, self.nv = mj_model.nq, mj_model.nv

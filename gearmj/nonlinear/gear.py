@@ -81,7 +81,8 @@ def contact_model_available(train) -> str:
     """Why the compiled system ``train`` has no event-located contact system ("" when it has one: spur meshes
     with a common period, dof 1 or 6, the constant-torque drive)."""
     if any(mesh.kind != "spur" for mesh in train.meshes) or train.dof not in (1, 6):
-        return "a helical mesh in the 12-DOF model (the contact law is the spur law, dof 1 or 6)"
+        return ("a helical mesh in the 12-DOF model (its contact law acts per contact-line slice, "
+                "gearmj.mesh.helical_contact, without an event-located contact system)")
     if train.planetary:
         return "a planetary set (its frame terms are the lumped kernel's)"
     if train.period.period is None:

@@ -22,6 +22,7 @@ from numba import carray, types
 from numba.core.extending import intrinsic
 
 from gearmj.mesh.contact import LINEAR, blended_contact_loads
+from gearmj.mesh.helical_contact import SLICE_ROW, blended_slice_loads
 from gearmj.mesh.helical import (add_blended_error_loads, blended_helical_factor_loads, blended_helical_loads,
                                  blended_helical_stiffness_loads, stiffness_factors)
 from gearmj.mesh.spur import CONDENSED, blended_condensed, condensed_tables, mesh_loads, periodic_cell
@@ -36,10 +37,12 @@ MAX_ENTRIES = 32
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address, per-pair table address and the address of its
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
 #: of its stiffness factors (0: none) and their address
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 11
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 14
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
 HELICAL_ERRORS = TAIL + 8
+#: a helical mesh with the unilateral law (gearmj.mesh.helical_contact): nodes (0: linear), slices, slice-table address
+HELICAL_CONTACT = TAIL + 11
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
@@ -129,6 +132,11 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
                 ints[m, HELICAL_ERRORS:HELICAL_ERRORS + 2] = errors.shape[0], errors.ctypes.data
                 floats[m, CONTACT] = mesh.table_pitch
                 tables.append(errors)
+            if mesh.nonlinear:  # the unilateral law per contact-line slice (errors in the slices) over the period
+                slices = np.ascontiguousarray(mesh.slices, dtype=np.float64)
+                ints[m, HELICAL_CONTACT:HELICAL_CONTACT + 3] = slices.shape[0], slices.shape[1], slices.ctypes.data
+                floats[m, CONTACT] = mesh.table_pitch
+                tables.append(slices)
             if factors is not None:  # K_j = L_j R_j^T of low rank: the law reads the factors
                 ints[m, TAIL + 6:TAIL + 8] = factors.shape[3], factors.ctypes.data
                 tables.append(factors)
@@ -203,6 +211,13 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
             for k in range(count):
                 out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
             continue
+        if ints[m, HELICAL_CONTACT] > 0:  # the unilateral helical law on its slice tables
+            slices = carray(f64_at(ints[m, HELICAL_CONTACT + 2]), (ints[m, HELICAL_CONTACT], ints[m, HELICAL_CONTACT + 1],
+                                                                  SLICE_ROW))
+            blended_slice_loads(slices, roll / floats[m, CONTACT], roll_rate, local, local_rate, forced, loads)
+            for k in range(count):
+                out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
+            continue
         stiffness = carray(f64_at(ints[m, tail + 2]), (samples, 12, 12))
         if beta >= 0.0:  # C = beta K: the loads of K on q + beta q'
             for r in range(12):
@@ -234,6 +249,11 @@ def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, rol
         local = mesh.selection @ q[list(mesh.indices)]
         local_rate = mesh.selection @ q_rate[list(mesh.indices)]
         s, rate = (roll or {}).get(mesh.name, (mesh.roll_speed * clock + mesh.roll_offset, mesh.roll_speed))
+        if mesh.nonlinear and mesh.kind == "helical":
+            loads = np.zeros(12)
+            blended_slice_loads(mesh.slices, s / mesh.table_pitch, rate, local, local_rate, 1.0, loads)
+            np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
+            continue
         if mesh.nonlinear:
             loads, sums = np.zeros(6), np.zeros(4)
             blended_contact_loads(mesh.tables, coast_over_period(mesh), mesh.table_pitch, mesh.pinion_radius,

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from gearmj.mesh.contact import coast_row, flank_loads_along
+from gearmj.mesh.helical_contact import slice_record
 
 
 def _roll(mesh, time: np.ndarray, roll: dict | None) -> np.ndarray:
@@ -72,6 +73,9 @@ def record_contact(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, 
     for mesh in system.meshes:
         if mesh.contact is None or not mesh.contact.nonlinear:
             continue
+        if mesh.kind == "helical":
+            blocks[mesh.name] = helical_contact_block(mesh, time, q, q_rate, roll)
+            continue
         flanks = mesh_flank_loads(system, mesh, time, q, q_rate, roll)
         drive = flank_statistics(flanks["drive"][0], flanks["drive"][2])
         lost = bool(sum(drive["separations"]) > 0 or min(drive["time_in_contact"], default=1.0) < 1.0)
@@ -84,6 +88,30 @@ def record_contact(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, 
             drive = {key: drive[key] + coast[key] for key in drive}
         blocks[mesh.name] = contact_block(mesh.contact, names, drive, back, lost, located=located)
     return blocks
+
+
+def helical_contact_block(mesh, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None,
+                          ) -> dict:
+    """The ``contact`` JSON of a 12-DOF helical mesh with the unilateral law along a record: its one entry ``face``
+    counts the onsets (``separations``) and ends (``impacts``) of a lift of any slice of the contact lines, the
+    fraction of the line length on the path that is in contact (``time_in_contact``), the peak mesh normal load of
+    an episode begun by an impact, the smallest mesh normal load (N) and ``min_line_load_n_per_m``, the smallest
+    linear slice load per unit line length (negative: a slice the linear law would let pull); never event-located."""
+    local = q[:, list(mesh.indices)] @ mesh.selection.T
+    local_rate = q_rate[:, list(mesh.indices)] @ mesh.selection.T
+    record = slice_record(mesh.slices, _roll(mesh, time, roll) / mesh.table_pitch, mesh.roll_speed,
+                          np.ascontiguousarray(local), np.ascontiguousarray(local_rate), 1.0)
+    path, touching, normal = record[0], record[1], record[2]
+    lifted = touching < path * (1.0 - 1e-9)
+    lost, regained = ~lifted[:-1] & lifted[1:], lifted[:-1] & ~lifted[1:]
+    peak = 0.0
+    for start in np.flatnonzero(regained) + 1:
+        stop = start + int(np.argmax(lifted[start:])) if lifted[start:].any() else len(normal)
+        peak = max(peak, float(normal[start:stop].max()))
+    statistics = {"time_in_contact": [float(touching.sum() / path.sum())], "separations": [int(lost.sum())],
+                  "impacts": [int(regained.sum())], "impact_load_n": [peak], "min_pair_load_n": [float(normal.min())]}
+    return contact_block(mesh.contact, ["face"], statistics, 0, bool(lifted.any()), located=False) | {
+        "min_line_load_n_per_m": float(record[3].min())}
 
 
 def contact_block(contact, names: list[str], statistics: dict, back_side_impacts: int, lost: bool,

@@ -98,17 +98,18 @@ def face_load_factor(mesh: MeshPart, geom: SpurGeometry, pinion: GearDeviations,
 
 def warn_face_load(mesh: MeshPart, factor: float, helical: bool) -> None:
     """Say when the lead deviations leave the model: ignored by the transverse (dof 1, 6) law, or, in the 12-DOF law,
-    so large that part of the face would lift off (K_Hbeta > 2), which the linear law lets pull instead."""
+    so large that part of the face would lift off (K_Hbeta > 2), which the linear law lets pull instead (the
+    unilateral law of :mod:`gearmj.mesh.helical_contact` lets it lift)."""
     if factor == 1.0:
         return
     if not helical:
         warnings.warn(f"mesh {mesh.name}: lead_slope and misalignment change the load across the face (K_Hbeta = "
                       f"{factor:.3g}, ISO 6336-1), not the transmission error of the transverse model; they are left "
                       "out here (solver.dof 12 of a helical pair takes them).", AssumptionWarning, stacklevel=3)
-    elif factor > 2.0:
+    elif factor > 2.0 and mesh.pair.mesh.contact == "linear":
         warnings.warn(f"mesh {mesh.name}: lead_slope and misalignment give a face load factor K_Hbeta = {factor:.3g} "
                       "> 2 (ISO 6336-1): part of the face would lift off, which the linear 12-DOF law does not model "
-                      "(that part pulls).", AssumptionWarning, stacklevel=3)
+                      "(that part pulls; mesh.contact = \"unilateral\" lets it lift).", AssumptionWarning, stacklevel=3)
 
 
 def has_errors(mesh: MeshPart) -> bool:
@@ -136,14 +137,28 @@ def helical_law_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, tab
     """The error loads (cycles P, 2, 12) of the 12-DOF helical law (:func:`gearmj.mesh.helical.error_loads`) on the
     P table nodes per cycle of ``tables`` over the error period, and that period in mesh cycles; None without
     deviations (module docstring)."""
+    slices = slice_errors(train, mesh, geom, tables.stiffness.shape[0], tables.mean_stiffness)
+    if slices is None:
+        return None
+    roll, _, error, slope, cycles = slices
+    return error_loads(mesh.pair, tables, roll, error, slope), cycles
+
+
+def slice_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, positions: int, mean_stiffness: float,
+                 warn: bool = True, **rule):
+    """(roll (N,), quadrature, eps, d eps / ds (pairs, N, points), cycles) of the transverse unloaded error at the
+    quadrature points of :func:`gearmj.mesh.helical.line_quadrature` (Gauss ``rule``: its ``nodes``, ``weights``)
+    at the N = cycles ``positions`` nodes of the error period; None without deviations. ``warn``: the face load
+    factor's warning (once per mesh; ``mean_stiffness`` N/m the mesh's c_gamma b)."""
     if not has_errors(mesh):
         return None
     pinion, gear = mesh_deviations(train, mesh, geom)
-    warn_face_load(mesh, face_load_factor(mesh, geom, pinion, gear, tables.mean_stiffness), True)
-    cycles, positions = error_period(pinion, gear), tables.stiffness.shape[0]
+    if warn:
+        warn_face_load(mesh, face_load_factor(mesh, geom, pinion, gear, mean_stiffness), True)
+    cycles = error_period(pinion, gear)
     helical = helical_geometry(mesh.pair)
     roll = np.arange(cycles * positions) * (geom.base_pitch / positions)
-    quad = line_quadrature(helical, roll)
+    quad = line_quadrature(helical, roll, **rule)
     teeth = [np.repeat(t, positions, axis=1)[..., None] for t in tooth_pairs(pinion.teeth, gear.teeth, helical.pairs,
                                                                                cycles)]
     error, slope = pair_error(geom, pinion, gear, teeth[0], teeth[1], roll[None, :, None], quad.x, quad.z,
@@ -151,4 +166,4 @@ def helical_law_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, tab
     error, slope = np.broadcast_to(error, quad.x.shape), np.broadcast_to(slope, quad.x.shape)
     if not np.any(error) and not np.any(slope):
         return None
-    return error_loads(mesh.pair, tables, roll, error, slope), cycles
+    return roll, quad, error, slope, cycles

@@ -16,11 +16,12 @@ import numpy as np
 
 from gearmj.errors import ModelError
 from gearmj.geometry.spur import spur_geometry
-from gearmj.mesh.contact import mesh_contact
+from gearmj.mesh.contact import MeshContact, contact_law, mesh_contact
 from gearmj.mesh.helical import helical_mesh_tables, static_stiffness
+from gearmj.mesh.helical_contact import SLICE_RULE, slice_tables
 from gearmj.mesh.spur import mesh_cycle
 from gearmj.model.train import GearTrain, MeshPart
-from gearmj.system.errors import helical_law_errors, mesh_law_tables
+from gearmj.system.errors import helical_law_errors, mesh_law_tables, slice_errors
 from gearmj.system.model import SystemMesh
 
 #: world rows of a gear's kinematics: translations, rocking, spin
@@ -75,14 +76,18 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
     if not laws:
         law = {"cycle": None, "helical": None}
     elif helical:
-        if pair.mesh.contact != "linear":
-            raise ModelError(f"mesh.contact = {pair.mesh.contact!r} (mesh {mesh.name}): the contact laws act on the spur "
-                             "law's tooth pairs (solver.dof 1 or 6); the 12-DOF helical law is linear.")
+        if pair.mesh.contact == "backlash":
+            raise ModelError(f"mesh.contact = 'backlash' (mesh {mesh.name}): the 12-DOF helical law has no coast "
+                             "flanks; allowed there: linear, unilateral (backlash: solver.dof 1 or 6).")
         tables = helical_mesh_tables(pair, stiffness=static_stiffness(pair) if stiffness is None else stiffness)
         law = {"cycle": None, "helical": tables}
         errors = helical_law_errors(train, mesh, geom, tables)
         if errors is not None:
             law |= {"error_loads": errors[0], "error_cycles": errors[1]}
+        if pair.mesh.contact != "linear":  # unilateral: the slices of the contact lines apart
+            law |= {"contact": MeshContact(pair.mesh.contact, contact_law(pair.mesh.contact), 0.0,
+                                           np.zeros((7, 0, 1)), geom.operating_pressure_angle),
+                    "slices": helical_slices(train, mesh, geom, tables)}
     else:
         cycle = mesh_cycle(pair, geom, stiffness) if cycle is None else cycle
         law = {"cycle": cycle, "helical": None,
@@ -98,3 +103,14 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
                       base_pitch=geom.base_pitch, pinion_radius=geom.pinion.base_radius,
                       gear_radius=geom.gear.base_radius, pinion_hinge=hinge[mesh.pinion], gear_hinge=hinge[mesh.gear],
                       frame=mesh.frame, **law)
+
+
+def helical_slices(train: GearTrain, mesh: MeshPart, geom, tables) -> np.ndarray:
+    """The slice rows of the 12-DOF helical contact law (:func:`gearmj.mesh.helical_contact.slice_tables`) over the
+    error period (one mesh cycle without errors), on the nodes of ``tables``."""
+    positions = tables.stiffness.shape[0]
+    errors = slice_errors(train, mesh, geom, positions, tables.mean_stiffness, warn=False, **SLICE_RULE)
+    if errors is None:
+        return slice_tables(mesh.pair, tables, np.arange(positions) * (geom.base_pitch / positions))
+    roll, _, error, slope, _ = errors
+    return slice_tables(mesh.pair, tables, roll, error, slope)

@@ -87,8 +87,9 @@ class SystemMesh:
     cycles: int = 1                 # mesh cycles in the common period
     error_tables: np.ndarray | None = None   # (7, pairs, error_cycles P) spur law with eps_i over the error period
     error_cycles: int = 1           # mesh cycles after which the law repeats (the errors' period, gearmj.system.errors)
-    contact: MeshContact | None = None  # spur law: the contact law (mesh.contact); None for the helical law
+    contact: MeshContact | None = None  # the contact law (mesh.contact); None for the linear helical law
     error_loads: np.ndarray | None = None    # helical law: (error_cycles P, 2, 12) loads of eps (mesh.helical.error_loads)
+    slices: np.ndarray | None = None  # helical contact law: (error_cycles P, slices, SLICE_ROW) (mesh.helical_contact)
 
     @property
     def nonlinear(self) -> bool:
