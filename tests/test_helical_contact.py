@@ -1,0 +1,158 @@
+"""Unilateral contact in the 12-DOF helical law, per contact-line slice (gearmj.mesh.helical_contact; issue 12).
+
+Independent checks:
+- a loaded pair whose slices all stay pressed: the unilateral law integrated in time by the compiled kernel gives the
+  trajectory of the linear (summed-matrix) law of gearmj.mesh.helical to round-off (the slice tables and the 12 x 12
+  node matrices are two different constructions that agree only if both integrate the same line loads);
+- a lead slope so large that the linear law needs tension over part of the face (K_Hbeta > 2): the static face load
+  of the unilateral law on the uniform elastic foundation (eps_alpha = eps_beta = 1, stiff supports, mu = 0) has no
+  negative slice load and the partial-contact closed form of ISO 6336-1, K_Hbeta = sqrt(2 F_betay c_gammabeta /
+  (F_m / b)), from the load and first moment of the face load (a triangle over the loaded length b_c = 2 b / K);
+Consistency checks (labelled): the compiled law against the numpy reference; MuJoCo against the lumped engine on a
+separating run (both evaluate the same law at every RK4 stage).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from gearmj import ModelError
+from gearmj.geometry.helical import helical_geometry
+from gearmj.lumped.kernel import kernel_system, propagate
+from gearmj.lumped.run import run_lumped
+from gearmj.mesh.helical import line_quadrature
+from gearmj.mesh.helical_contact import LENGTH, SLICE_RULE, STIFFNESS
+from gearmj.model.loader import load_train
+from gearmj.system import compile_system, static_state
+from gearmj.system.compiled import apply_meshes, pack_meshes, reference_loads
+from gearmj.system.matrices import matrices_at
+from gearmj.system.reduction import reduction
+
+from conftest import MODELS, mujoco_run
+from test_errors_helical import STIFF, UM, UNIFORM
+
+HELICAL = MODELS / "nasa_art_helical.toml"
+UNILATERAL = ['mesh.contact="unilateral"']
+#: a lead slope with K_Hbeta = 2.98 (ISO 6336-1, partial contact) on the uniform foundation of test_errors_helical
+LIFTING = STIFF + UNIFORM + ['pinion.errors.lead_slope="80 um"']
+
+
+def _kernel_run(system, cycles: int, steps: int) -> np.ndarray:
+    """(steps cycles + 1, 2n) states of the compiled kernel from the static deflection."""
+    start = static_state(system)
+    h = system.reference.period / steps
+    z = np.concatenate([start.q, start.q_rate])[None, :]
+    return propagate(kernel_system(system), z, np.ones(1), cycles * steps, h, 0.0, 1, "rk4")[:, 0]
+
+
+def test_pressed_slices_give_the_linear_law():
+    """NASA helical pair, 2000 lb-in at 3000 rpm, mesh damping 0.2 (no slice lifts): the unilateral law's
+    trajectory over 20 mesh cycles equals the linear law's to 1e-10 of the DTE (measured 3e-13), and the run says
+    no contact was lost."""
+    settings = ['operating.speed="3000 rpm"', "damping.mesh_ratio=0.2"]
+    linear, unilateral = (compile_system(load_train(HELICAL, settings + extra), 12) for extra in ([], UNILATERAL))
+    a, b = _kernel_run(linear, 20, 64), _kernel_run(unilateral, 20, 64)
+    dte = linear.meshes[0].dte_row(linear.size)
+    assert np.abs(a[:, :linear.size] @ dte - b[:, :linear.size] @ dte).max() <= 1e-10 * np.abs(a[:, :linear.size] @ dte).max()
+    result = run_lumped(load_train(HELICAL, settings + UNILATERAL), 12, cycles=8)
+    assert result.extra["contact"]["contact_lost"] is False
+    assert result.extra["contact"]["min_line_load_n_per_m"] > 0
+    assert any("not event-located" in w for w in result.warnings)
+
+
+def _static_face(system, linear):
+    """Static states of the unilateral ``system`` at every slice-table node by Newton on the compiled law (the linear
+    system's frozen-time K, F with the linear mesh loads swapped for the unilateral ones): per node the slice normal
+    loads (S,), their axial positions z (S,) and the linear law's smallest slice line load (N/m)."""
+    mesh = system.meshes[0]
+    nodes = mesh.slices.shape[0]
+    times = np.arange(nodes) * (mesh.period * mesh.error_cycles / nodes)
+    stiffness, _, force = matrices_at(linear, times)
+    e = reduction(linear).expansion
+    quad = line_quadrature(helical_geometry(mesh.pair), mesh.roll_speed * times + mesh.roll_offset, **SLICE_RULE)
+    z = np.transpose(quad.z, (1, 0, 2)).reshape(nodes, -1)
+    rest = np.zeros(linear.size)
+    loads, linear_least = [], []
+    for j, t in enumerate(times):
+        def residual(y):
+            q = e @ y
+            return e.T @ (stiffness[j] @ q - force[j] + reference_loads(linear, q, rest, t)
+                          - reference_loads(system, q, rest, t))
+        y = np.linalg.solve(e.T @ stiffness[j] @ e, e.T @ force[j])  # the linear law's static state
+        rows = mesh.slices[j]
+        local = (e @ y)[list(mesh.indices)] @ mesh.selection.T
+        on = rows[:, STIFFNESS] > 0
+        linear_least.append(((rows[on, STIFFNESS] * (rows[on, 5:17] @ local - rows[on, 2])) / rows[on, LENGTH]).min())
+        for _ in range(30):  # the law is piecewise linear in q: Newton with a difference Jacobian ends in a few steps
+            r = residual(y)
+            if np.abs(r).max() <= 1e-10 * np.abs(e.T @ force[j]).max():
+                break
+            jac = np.stack([(residual(y + 1e-12 * unit) - r) / 1e-12 for unit in np.eye(len(y))], axis=1)
+            y = y - np.linalg.solve(jac, r)
+        else:
+            raise AssertionError(f"no static state at node {j}")
+        local = (e @ y)[list(mesh.indices)] @ mesh.selection.T
+        compression = rows[:, 5:17] @ local - rows[:, 2]
+        load = rows[:, STIFFNESS] * compression
+        loads.append(np.where((compression > 0) & (load > 0), load, 0.0))
+    return np.array(loads), z, np.array(linear_least)
+
+
+def test_partial_face_contact_gives_the_iso_partial_contact_face_load_factor():
+    """Pinion lead slope 80 um on the uniform foundation: the linear law needs tension (its smallest line load is
+    negative) and the unilateral law none; the cycle-mean load and first moment of the face load give, for a
+    triangle over the loaded length b_c, K_Hbeta = 2 b / b_c = sqrt(2 f c_gamma / (F / b)) = 2.980 (measured 3.6e-5;
+    tolerance 1e-3: the lift point is resolved by the 16 Gauss slices of a line, which a single node shows as a
+    spread of K over the cycle of 0.7 %, tolerance 3 % per node), and the mean normal load is T / (r_bp cos beta_b)."""
+    train = load_train(HELICAL, LIFTING + UNILATERAL)
+    system = compile_system(train, 12)
+    linear = compile_system(load_train(HELICAL, LIFTING), 12)
+    mesh = system.meshes[0]
+    helical = helical_geometry(mesh.pair)
+    loads, z, linear_least = _static_face(system, linear)
+    assert linear_least.min() < 0 and loads.min() >= 0.0 and (loads == 0).any()
+    line_of_action = mesh.pair.operating.torque / mesh.pinion_radius
+    total, moment = loads.sum(axis=1), (loads * z).sum(axis=1)
+    assert total.mean() == pytest.approx(line_of_action / math.cos(helical.base_helix_angle), rel=1e-9)
+    ratio = 80 * UM * mesh.helical.mean_stiffness / line_of_action  # f c_gamma / (F / b)
+    assert ratio > 2  # partial contact by ISO 6336-1
+    iso = math.sqrt(2 * ratio)
+    b = helical.face_width
+    assert 2 * b / (3 * (b / 2 - moment.mean() / total.mean())) == pytest.approx(iso, rel=1e-3)
+    assert np.abs(2 * b / (3 * (b / 2 - moment / total)) / iso - 1).max() < 0.03
+
+
+def test_compiled_slice_law_equals_the_reference_and_refuses_backlash():
+    """Consistency (plumbing): apply_meshes with the slice law against the numpy reference at perturbed states about
+    the lifted static state (some slices apart); the 12-DOF law refuses backlash with the field and allowed values."""
+    system = compile_system(load_train(HELICAL, LIFTING + UNILATERAL + ['damping.mesh_law="constant"']), 12)
+    packed = pack_meshes(system)
+    start = static_state(system)
+    rng = np.random.default_rng(5)
+    for _ in range(4):
+        q = start.q + rng.normal(size=system.size) * 1e-7
+        rate, clock = rng.normal(size=system.size) * 1e-4, rng.uniform(0, 0.01)
+        out = np.zeros(system.size)
+        apply_meshes(q, rate, clock, 1.0, out, packed.ints, packed.floats, packed.work)
+        reference = reference_loads(system, q, rate, clock)
+        assert np.abs(out - reference).max() <= 1e-12 * np.abs(reference).max()
+    with pytest.raises(ModelError, match="mesh.contact = 'backlash'.*allowed there: linear, unilateral"):
+        compile_system(load_train(HELICAL, ['mesh.contact="backlash"']), 12)
+
+
+@pytest.mark.slow
+def test_mujoco_agrees_with_the_lumped_engine_on_a_lifting_helical_run():
+    """Consistency (not physics): the MuJoCo callback steps with the same slice law; the 80 um lead slope at 3000 rpm
+    (part of the face lifted at every instant): DTE and bearing-force spectra agree, both say contact was lost and
+    that the changes are not event-located."""
+    train = load_train(HELICAL, LIFTING + UNILATERAL + ['operating.speed="3000 rpm"'])
+    lumped, mujoco = run_lumped(train, 12), mujoco_run(train)
+    for result in (lumped, mujoco):
+        assert result.extra["contact"]["contact_lost"] and not result.extra["contact"]["event_located"]
+    for name in ("dte_m", "fpbx_n"):
+        a = np.array(lumped.extra["spectrum"]["amplitude"][name])
+        b = np.array(mujoco.extra["spectrum"]["amplitude"][name])[::2]
+        assert np.abs(a - b).max() < 1e-6 * a.max()
