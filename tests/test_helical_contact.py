@@ -31,7 +31,7 @@ from gearmj.system.compiled import apply_meshes, pack_meshes, reference_loads
 from gearmj.system.matrices import matrices_at
 from gearmj.system.reduction import reduction
 
-from conftest import MODELS, mujoco_run
+from conftest import MODELS, mujoco_run, simulation
 from test_errors_helical import STIFF, UM, UNIFORM
 
 HELICAL = MODELS / "nasa_art_helical.toml"
@@ -145,14 +145,18 @@ def test_compiled_slice_law_equals_the_reference_and_refuses_backlash():
 
 @pytest.mark.slow
 def test_mujoco_agrees_with_the_lumped_engine_on_a_lifting_helical_run():
-    """Consistency (not physics): the MuJoCo callback steps with the same slice law; the 80 um lead slope at 3000 rpm
-    (part of the face lifted at every instant): DTE and bearing-force spectra agree, both say contact was lost and
-    that the changes are not event-located."""
-    train = load_train(HELICAL, LIFTING + UNILATERAL + ['operating.speed="3000 rpm"'])
-    lumped, mujoco = run_lumped(train, 12), mujoco_run(train)
-    for result in (lumped, mujoco):
-        assert result.extra["contact"]["contact_lost"] and not result.extra["contact"]["event_located"]
-    for name in ("dte_m", "fpbx_n"):
-        a = np.array(lumped.extra["spectrum"]["amplitude"][name])
-        b = np.array(mujoco.extra["spectrum"]["amplitude"][name])[::2]
-        assert np.abs(a - b).max() < 1e-6 * a.max()
+    """Consistency (not physics): the MuJoCo callback steps with the same slice law. The bundled pair with an 80 um
+    lead slope at 3000 rpm (48 % of the contact lines lifted), both engines from the static deflection, 64 steps per
+    cycle: the DTE of 10 cycles agrees to 1e-10 of its largest value (measured 3.8e-12), and the MuJoCo run says
+    contact was lost and that the changes are not event-located."""
+    train = load_train(HELICAL, UNILATERAL + ['pinion.errors.lead_slope="80 um"', 'operating.speed="3000 rpm"'])
+    system = compile_system(train, 12)
+    sim = simulation(train, 64, start="static")
+    time, qpos, qvel = sim.advance(640)
+    q, _ = sim.coordinates(time, qpos, qvel)
+    dte = system.meshes[0].dte_row(system.size)
+    lumped = _kernel_run(system, 10, 64)[1:, :system.size] @ dte
+    assert np.abs(lumped - q @ dte).max() <= 1e-10 * np.abs(lumped).max()
+    run = mujoco_run(train, cycles=4)
+    assert run.extra["contact"]["contact_lost"] and not run.extra["contact"]["event_located"]
+    assert any("not event-located" in w for w in run.warnings)

@@ -216,6 +216,9 @@ def run_mujoco(system: TrainSystem, *, phase: str = "nominal", start: StartState
     spectra = mesh_harmonics(time, outputs, meshes, periods if common.period is not None else None, orders, steps)
     contact = sim.contact(time, qpos, qvel)
     warnings = contact_messages(contact) + assumption_warnings(outputs, multiplier, h, f_max)
+    if any(m.nonlinear and m.kind == "helical" for m in system.meshes):
+        warnings.append("mesh.contact: the 12-DOF helical law's contact-line slices take the contact law at every RK4 "
+                        "stage; their contact changes are not event-located.")
     changed = resolution_change(requested_steps, requested_timestep, steps, system.reference.period,
                                 f"a multiple of the {samples} stiffness table positions per mesh cycle")
     warnings += [changed] if changed else []

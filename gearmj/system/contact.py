@@ -133,5 +133,6 @@ def contact_messages(blocks: dict) -> list[str]:
         lines.append(f"{where}contact lost ({block['law']} law): {separations} separation(s), {impacts} impact(s) "
                      f"({block['back_side_impacts']} back-side) in the analysed periods, peak impact load "
                      f"{max(block['impact_load_n']):.4g} N, least time in contact "
-                     f"{100 * min(block['time_in_contact']):.1f} % of a pair's path.")
+                     f"{100 * min(block['time_in_contact']):.1f} % of "
+                     f"{'the contact lines on the path' if block['pairs'] == ['face'] else 'a pair' + chr(39) + 's path'}.")
     return lines
