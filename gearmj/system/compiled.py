@@ -5,8 +5,8 @@ block (the addresses of the coordinates it reads, its selection matrix, radii, p
 law's tables); :func:`apply_meshes` (numba) then gathers each mesh's coordinates from the state, evaluates the law
 of :mod:`gearmj.mesh` (the spur law of :func:`~gearmj.mesh.spur.blended_mesh_loads` in its pair-summed form
 :func:`~gearmj.mesh.spur.blended_condensed`, reading delta and returning the loads along each entry's row of
-:func:`spur_load_rows`; or :func:`~gearmj.mesh.helical.blended_helical_loads`) and adds the loads back through the
-transposed selection.
+:func:`spur_load_rows`; or :func:`~gearmj.mesh.helical.blended_helical_loads`, with the unilateral law
+:func:`~gearmj.mesh.helical_contact.blended_slice_loads`) and adds the loads back through the transposed selection.
 The lumped RK4 (:mod:`gearmj.lumped.kernel`) calls it on its state vectors with the stage time as the clock; the
 MuJoCo callback (:mod:`gearmj.mj.callback`) on ``qpos``/``qvel``/``qfrc_passive`` with the clock joint. The
 blocks hold plain addresses, so a numba ``cfunc`` can use them; keep the packed tables alive while they are used.
