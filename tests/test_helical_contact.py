@@ -15,11 +15,12 @@ separating run (both evaluate the same law at every RK4 stage).
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
 
-from gearmj import ModelError
+from gearmj import AssumptionWarning, ModelError
 from gearmj.geometry.helical import helical_geometry
 from gearmj.lumped.kernel import kernel_system, propagate
 from gearmj.lumped.run import run_lumped
@@ -28,6 +29,7 @@ from gearmj.mesh.helical_contact import LENGTH, SLICE_RULE, STIFFNESS
 from gearmj.model.loader import load_train
 from gearmj.system import compile_system, static_state
 from gearmj.system.compiled import apply_meshes, pack_meshes, reference_loads
+from gearmj.system.contact import record_contact
 from gearmj.system.matrices import matrices_at
 from gearmj.system.reduction import reduction
 
@@ -106,10 +108,14 @@ def test_partial_face_contact_gives_the_iso_partial_contact_face_load_factor():
     negative) and the unilateral law none; the cycle-mean load and first moment of the face load give, for a
     triangle over the loaded length b_c, K_Hbeta = 2 b / b_c = sqrt(2 f c_gamma / (F / b)) = 2.980 (measured 3.6e-5;
     tolerance 1e-3: the lift point is resolved by the 16 Gauss slices of a line, which a single node shows as a
-    spread of K over the cycle of 0.7 %, tolerance 3 % per node), and the mean normal load is T / (r_bp cos beta_b)."""
-    train = load_train(HELICAL, LIFTING + UNILATERAL)
-    system = compile_system(train, 12)
-    linear = compile_system(load_train(HELICAL, LIFTING), 12)
+    spread of K over the cycle of 0.7 %, tolerance 3 % per node), and the mean normal load is T / (r_bp cos beta_b).
+    The linear law warns of the lift (its full-contact K_Hbeta 1 + x / 2 = 3.22), the unilateral law does not."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        system = compile_system(load_train(HELICAL, LIFTING + UNILATERAL), 12)
+    assert not any("K_Hbeta" in str(w.message) for w in caught)  # the unilateral law models the lift
+    with pytest.warns(AssumptionWarning, match='K_Hbeta = 3.22 > 2.*mesh.contact = "unilateral" lets it lift'):
+        linear = compile_system(load_train(HELICAL, LIFTING), 12)
     mesh = system.meshes[0]
     helical = helical_geometry(mesh.pair)
     loads, z, linear_least = _static_face(system, linear)
@@ -144,19 +150,29 @@ def test_compiled_slice_law_equals_the_reference_and_refuses_backlash():
 
 
 @pytest.mark.slow
-def test_mujoco_agrees_with_the_lumped_engine_on_a_lifting_helical_run():
-    """Consistency (not physics): the MuJoCo callback steps with the same slice law. The bundled pair with an 80 um
-    lead slope at 3000 rpm (48 % of the contact lines lifted), both engines from the static deflection, 64 steps per
-    cycle: the DTE of 10 cycles agrees to 1e-10 of its largest value (measured 3.8e-12), and the MuJoCo run says
-    contact was lost and that the changes are not event-located."""
-    train = load_train(HELICAL, UNILATERAL + ['pinion.errors.lead_slope="80 um"', 'operating.speed="3000 rpm"'])
+def test_mujoco_agrees_with_the_lumped_engine_on_a_separating_helical_run():
+    """Consistency (not physics): the MuJoCo callback steps with the same slice law. The bundled pair at 100 lb-in,
+    19600 rpm (the first mesh resonance), zeta_m 0.005: the teeth separate and re-impact once per mesh cycle. Both
+    engines from the static deflection, 60 cycles x 64 RK4 steps: the DTE agrees to 1e-7 of its largest value
+    (measured 2.2e-9; each impact switches the damper force on at once, which amplifies the round-off difference:
+    3e-8 after 100 cycles, 2e-5 after 200), the last 30 cycles give the same 30 separations and 30 impacts and the
+    peak impact load (765.1 N) to 1e-6; the MuJoCo run says its changes are not event-located."""
+    train = load_train(HELICAL, UNILATERAL + ['operating.torque="100 lbf*in"', "damping.mesh_ratio=0.005",
+                                              'operating.speed="19600 rpm"'])
     system = compile_system(train, 12)
     sim = simulation(train, 64, start="static")
-    time, qpos, qvel = sim.advance(640)
-    q, _ = sim.coordinates(time, qpos, qvel)
-    dte = system.meshes[0].dte_row(system.size)
-    lumped = _kernel_run(system, 10, 64)[1:, :system.size] @ dte
-    assert np.abs(lumped - q @ dte).max() <= 1e-10 * np.abs(lumped).max()
+    time, qpos, qvel = sim.advance(60 * 64)
+    q, q_rate = sim.coordinates(time, qpos, qvel)
+    n = system.size
+    lumped = _kernel_run(system, 60, 64)[1:]
+    dte = system.meshes[0].dte_row(n)
+    assert np.abs(lumped[:, :n] @ dte - q @ dte).max() <= 1e-7 * np.abs(lumped[:, :n] @ dte).max()
+    last = slice(30 * 64, None)
+    blocks = [record_contact(system, time[last], a[last], b[last])["mesh"]
+              for a, b in ((q, q_rate), (lumped[:, :n], lumped[:, n:]))]
+    assert blocks[0]["separations"] == blocks[1]["separations"] == [30]
+    assert blocks[0]["impacts"] == blocks[1]["impacts"] == [30]
+    assert blocks[0]["impact_load_n"][0] == pytest.approx(blocks[1]["impact_load_n"][0], rel=1e-6)
     run = mujoco_run(train, cycles=4)
-    assert run.extra["contact"]["contact_lost"] and not run.extra["contact"]["event_located"]
+    assert not run.extra["contact"]["event_located"]
     assert any("not event-located" in w for w in run.warnings)
