@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from gearmj import budget
 from gearmj.jit import njit
 from gearmj.mesh.contact import in_contact
 from gearmj.mesh.helical import (HelicalMeshTables, line_damping_scale, line_quadrature, mesh_rows,
@@ -55,6 +56,10 @@ def slice_tables(model: GearPair, tables: HelicalMeshTables, roll: np.ndarray, e
     law's period), S = lines x 4 :data:`SLICE_POINTS`; ``error``, ``error_slope`` the transverse unloaded error eps
     (m) and d eps / ds at the points of the :data:`SLICE_RULE` quadrature (lines, N, points), default none."""
     helical = helical_geometry(model)
+    slices = helical.pairs * 4 * SLICE_POINTS
+    budget.require(f"the slice tables of the 12-DOF helical contact law ({len(roll)} nodes: the stiffness positions "
+                   "times the error period in mesh cycles)", budget.Cost(4.0 * len(roll) * slices * SLICE_ROW * 8.0),
+                   "use fewer stiffness.positions, errors with a shorter period, or mesh.contact = \"linear\"")
     quad = line_quadrature(helical, roll, **SLICE_RULE)
     h, w = mesh_rows(helical, quad, model.friction.mu)
     density = stiffness_density(helical, tables.mean_stiffness)
