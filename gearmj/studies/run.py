@@ -14,6 +14,7 @@ from gearmj.analysis.result import RunResult
 from gearmj.errors import ModelError
 from gearmj.lumped.assembly import as_train
 from gearmj.lumped.contact import contact_start, has_contact_law
+from gearmj.nonlinear.gear import contact_model_available
 from gearmj.lumped.orbit import steady_state
 from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
@@ -163,7 +164,9 @@ def run_on_mujoco(train: GearTrain, options: RunOptions, steps: int | None = Non
     if initial == "shooting":
         start, multiplier = lumped_start(system, steps)
         if start is None:
-            notes.append(f"{system.period.reason}: MuJoCo starts from the static deflection, not the periodic state.")
+            why = (system.period.reason or (f"mesh.contact: {contact_model_available(system)}"
+                                            if contact_model_available(system) else "no converged lumped orbit"))
+            notes.append(f"{why}: MuJoCo starts from the static deflection, not the periodic state.")
         initial = "static"
     result = run_mujoco(system, phase=options.phase, start=start, initial=initial, multiplier=multiplier,
                         cycles=options.cycles, steps=steps, harmonics=options.harmonics, tolerance=options.tolerance,
