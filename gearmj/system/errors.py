@@ -146,8 +146,8 @@ def helical_law_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, tab
 
 def slice_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, positions: int, mean_stiffness: float,
                  warn: bool = True, **rule):
-    """(roll (N,), quadrature, eps, d eps / ds (pairs, N, points), cycles) of the transverse unloaded error at the
-    quadrature points of :func:`gearmj.mesh.helical.line_quadrature` (Gauss ``rule``: its ``nodes``, ``weights``)
+    """(in-cycle roll (N,), quadrature, eps, d eps / ds (pairs, N, points), cycles) of the transverse unloaded error
+    at the quadrature points of :func:`gearmj.mesh.helical.line_quadrature` (Gauss ``rule``: its ``nodes``, ``weights``)
     at the N = cycles ``positions`` nodes of the error period; None without deviations. ``warn``: the face load
     factor's warning (once per mesh; ``mean_stiffness`` N/m the mesh's c_gamma b)."""
     if not has_errors(mesh):
@@ -158,7 +158,10 @@ def slice_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, positions
     cycles = error_period(pinion, gear)
     helical = helical_geometry(mesh.pair)
     roll = np.arange(cycles * positions) * (geom.base_pitch / positions)
-    quad = line_quadrature(helical, roll, **rule)
+    # the lines at the in-cycle roll: np.mod(roll, base_pitch) rounds some cycle starts to just below a base pitch,
+    # which shifts the line order by one against the tooth pairs of tooth_pairs
+    cycle_roll = np.tile(roll[:positions], cycles)
+    quad = line_quadrature(helical, cycle_roll, **rule)
     teeth = [np.repeat(t, positions, axis=1)[..., None] for t in tooth_pairs(pinion.teeth, gear.teeth, helical.pairs,
                                                                                cycles)]
     error, slope = pair_error(geom, pinion, gear, teeth[0], teeth[1], roll[None, :, None], quad.x, quad.z,
@@ -166,4 +169,4 @@ def slice_errors(train: GearTrain, mesh: MeshPart, geom: SpurGeometry, positions
     error, slope = np.broadcast_to(error, quad.x.shape), np.broadcast_to(slope, quad.x.shape)
     if not np.any(error) and not np.any(slope):
         return None
-    return roll, quad, error, slope, cycles
+    return cycle_roll, quad, error, slope, cycles
