@@ -25,7 +25,7 @@ from gearmj.geometry.helical import helical_geometry
 from gearmj.lumped.kernel import kernel_system, propagate
 from gearmj.lumped.run import run_lumped
 from gearmj.mesh.helical import line_quadrature
-from gearmj.mesh.helical_contact import LENGTH, SLICE_RULE, STIFFNESS
+from gearmj.mesh.helical_contact import ERROR, LENGTH, ROW_H, SLICE_RULE, STIFFNESS
 from gearmj.model.loader import load_train
 from gearmj.system import compile_system, static_state
 from gearmj.system.compiled import apply_meshes, pack_meshes, reference_loads
@@ -34,6 +34,7 @@ from gearmj.system.matrices import matrices_at
 from gearmj.system.reduction import reduction
 
 from conftest import MODELS, mujoco_run, simulation
+from test_errors_engines import displaced_tooth
 from test_errors_helical import STIFF, UM, UNIFORM
 
 HELICAL = MODELS / "nasa_art_helical.toml"
@@ -58,11 +59,29 @@ def test_pressed_slices_give_the_linear_law():
     linear, unilateral = (compile_system(load_train(HELICAL, settings + extra), 12) for extra in ([], UNILATERAL))
     a, b = _kernel_run(linear, 20, 64), _kernel_run(unilateral, 20, 64)
     dte = linear.meshes[0].dte_row(linear.size)
-    assert np.abs(a[:, :linear.size] @ dte - b[:, :linear.size] @ dte).max() <= 1e-10 * np.abs(a[:, :linear.size] @ dte).max()
+    a, b = a[:, :linear.size] @ dte, b[:, :linear.size] @ dte
+    assert np.abs(a - b).max() <= 1e-10 * np.abs(a).max()
     result = run_lumped(load_train(HELICAL, settings + UNILATERAL), 12, cycles=8)
     assert result.extra["contact"]["contact_lost"] is False
     assert result.extra["contact"]["min_line_load_n_per_m"] > 0
     assert any("not event-located" in w for w in result.warnings)
+
+
+def test_pressed_slices_with_errors_give_the_linear_law_with_its_error_loads():
+    """Pinion runout 4 um, a 1 um proud pinion tooth and a gear profile slope 2 um (error period 25 cycles), the
+    per-line damping law: at the static state with perturbed rates (every slice pressed) the slice law with its
+    per-slice errors gives the summed loads of the linear law and its error loads (gearmj.mesh.helical.error_loads)
+    at 20 random times over the error period to 1e-12 (measured 1.6e-15)."""
+    errors = ['pinion.errors.runout="4 um"', 'gear.errors.profile_slope="2 um"', 'damping.mesh_law="constant"',
+              f"pinion.errors.pitch={displaced_tooth(25, 1 * UM)}"]
+    linear, unilateral = (compile_system(load_train(HELICAL, errors + extra), 12) for extra in ([], UNILATERAL))
+    assert unilateral.meshes[0].slice_errors.shape[0] == 25 * unilateral.meshes[0].slices.shape[0]
+    start = static_state(linear)
+    rng = np.random.default_rng(1)
+    for clock in rng.uniform(0, 25 * linear.meshes[0].period, 20):
+        rate = start.q_rate + 1e-5 * rng.standard_normal(linear.size)
+        a, b = (reference_loads(s, start.q, rate, clock) for s in (linear, unilateral))
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
 
 
 def _static_face(system, linear):
@@ -70,7 +89,7 @@ def _static_face(system, linear):
     system's frozen-time K, F with the linear mesh loads swapped for the unilateral ones): per node the slice normal
     loads (S,), their axial positions z (S,) and the linear law's smallest slice line load (N/m)."""
     mesh = system.meshes[0]
-    nodes = mesh.slices.shape[0]
+    nodes = mesh.slice_errors.shape[0]
     times = np.arange(nodes) * (mesh.period * mesh.error_cycles / nodes)
     stiffness, _, force = matrices_at(linear, times)
     e = reduction(linear).expansion
@@ -84,10 +103,11 @@ def _static_face(system, linear):
             return e.T @ (stiffness[j] @ q - force[j] + reference_loads(linear, q, rest, t)
                           - reference_loads(system, q, rest, t))
         y = np.linalg.solve(e.T @ stiffness[j] @ e, e.T @ force[j])  # the linear law's static state
-        rows = mesh.slices[j]
+        rows, eps = mesh.slices[j % mesh.slices.shape[0]], mesh.slice_errors[j, :, ERROR]
         local = (e @ y)[list(mesh.indices)] @ mesh.selection.T
         on = rows[:, STIFFNESS] > 0
-        linear_least.append(((rows[on, STIFFNESS] * (rows[on, 5:17] @ local - rows[on, 2])) / rows[on, LENGTH]).min())
+        linear_least.append(((rows[on, STIFFNESS] * (rows[on, ROW_H:ROW_H + 12] @ local - eps[on]))
+                             / rows[on, LENGTH]).min())
         for _ in range(30):  # the law is piecewise linear in q: Newton with a difference Jacobian ends in a few steps
             r = residual(y)
             if np.abs(r).max() <= 1e-10 * np.abs(e.T @ force[j]).max():
@@ -97,7 +117,7 @@ def _static_face(system, linear):
         else:
             raise AssertionError(f"no static state at node {j}")
         local = (e @ y)[list(mesh.indices)] @ mesh.selection.T
-        compression = rows[:, 5:17] @ local - rows[:, 2]
+        compression = rows[:, ROW_H:ROW_H + 12] @ local - eps
         load = rows[:, STIFFNESS] * compression
         loads.append(np.where((compression > 0) & (load > 0), load, 0.0))
     return np.array(loads), z, np.array(linear_least)

@@ -44,89 +44,98 @@ SLICE_POINTS = 8
 _nodes, _weights = np.polynomial.legendre.leggauss(SLICE_POINTS)
 #: the rule on [0, 1] (keyword arguments of :func:`gearmj.mesh.helical.line_quadrature`)
 SLICE_RULE = {"nodes": 0.5 * (_nodes + 1.0), "weights": 0.5 * _weights}
-#: columns of a slice row: stiffness k_s (N/m), damping c_s (N s/m), eps_n (m), d eps_n / ds (-), length (m),
-#: h (12), w (12)
-STIFFNESS, DAMPING, ERROR, ERROR_SLOPE, LENGTH, ROW_H, ROW_W = 0, 1, 2, 3, 4, 5, 17
-SLICE_ROW = 29
+#: columns of a slice row (one mesh cycle): stiffness k_s (N/m), damping c_s (N s/m), length (m), h (12), w (12)
+STIFFNESS, DAMPING, LENGTH, ROW_H, ROW_W = 0, 1, 2, 3, 15
+SLICE_ROW = 27
+#: columns of a slice's unloaded error (over the error period): eps_n (m), d eps_n / ds (-)
+ERROR, ERROR_SLOPE = 0, 1
 
 
-def slice_tables(model: GearPair, tables: HelicalMeshTables, roll: np.ndarray, error: np.ndarray | None = None,
-                 error_slope: np.ndarray | None = None) -> np.ndarray:
-    """(N, S, SLICE_ROW) slice rows (module docstring) at the table nodes ``roll`` (N,) (m since the start of the
-    law's period), S = lines x 4 :data:`SLICE_POINTS`; ``error``, ``error_slope`` the transverse unloaded error eps
-    (m) and d eps / ds at the points of the :data:`SLICE_RULE` quadrature (lines, N, points), default none."""
+def slice_tables(model: GearPair, tables: HelicalMeshTables, error: np.ndarray | None = None,
+                 error_slope: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(geometry (P, S, SLICE_ROW), errors (N, S, 2)) of the slices (module docstring): the rows at the P table nodes
+    of ``tables`` over one mesh cycle (the slice geometry repeats every cycle) and eps_n, eps_n' over the N nodes of
+    the error period, S = lines x 4 :data:`SLICE_POINTS`; ``error``, ``error_slope`` the transverse unloaded error
+    eps (m) and d eps / ds at the points of the :data:`SLICE_RULE` quadrature at the in-cycle rolls of the error
+    period's nodes (lines, N, points), default none (N = P)."""
     helical = helical_geometry(model)
+    positions = tables.stiffness.shape[0]
+    nodes = positions if error is None else error.shape[1]
     slices = helical.pairs * 4 * SLICE_POINTS
-    budget.require(f"the slice tables of the 12-DOF helical contact law ({len(roll)} nodes: the stiffness positions "
-                   "times the error period in mesh cycles)", budget.Cost(4.0 * len(roll) * slices * SLICE_ROW * 8.0),
+    budget.require(f"the slice tables of the 12-DOF helical contact law ({nodes} nodes: the stiffness positions "
+                   "times the error period in mesh cycles)",
+                   budget.Cost(8.0 * slices * (4.0 * positions * SLICE_ROW + 8.0 * nodes)),
                    "use fewer stiffness.positions, errors with a shorter period, or mesh.contact = \"linear\"")
+    roll = np.arange(positions) * (helical.transverse.base_pitch / positions)
     quad = line_quadrature(helical, roll, **SLICE_RULE)
     h, w = mesh_rows(helical, quad, model.friction.mu)
     density = stiffness_density(helical, tables.mean_stiffness)
     scale = line_damping_scale(model, helical, quad, density, tables.mean_stiffness, tables.effective_mass)
-    cos_b = math.cos(helical.base_helix_angle)
     k = density * quad.weight
-    shape = quad.weight.shape
-    columns = [k, scale[..., None] * k,
-               cos_b * (np.zeros(shape) if error is None else np.broadcast_to(error, shape)),
-               cos_b * (np.zeros(shape) if error_slope is None else np.broadcast_to(error_slope, shape)),
-               quad.weight]
-    rows = np.concatenate([np.stack(columns, axis=-1), h, w], axis=-1)  # (lines, N, points, SLICE_ROW)
-    return np.ascontiguousarray(np.transpose(rows, (1, 0, 2, 3)).reshape(len(roll), -1, SLICE_ROW))
+    rows = np.concatenate([np.stack([k, scale[..., None] * k, quad.weight], axis=-1), h, w], axis=-1)
+    geometry = np.ascontiguousarray(np.transpose(rows, (1, 0, 2, 3)).reshape(positions, -1, SLICE_ROW))
+    cos_b = math.cos(helical.base_helix_angle)
+    shape = (helical.pairs, nodes, 2 * len(SLICE_RULE["nodes"]))
+    eps = np.stack([cos_b * (np.zeros(shape) if values is None else np.broadcast_to(values, shape))
+                    for values in (error, error_slope)], axis=-1)
+    return geometry, np.ascontiguousarray(np.transpose(eps, (1, 0, 2, 3)).reshape(nodes, -1, 2))
 
 
 @njit(cache=True, inline="always")
-def _slice_load(slices, j, s, q, q_rate, forced, roll_rate):
-    """(compression, linear load) of slice s at node j."""
+def _slice_load(slices, errors, j, s, q, q_rate, forced, roll_rate):
+    """(compression, linear load) of slice s at error-period node j (geometry node j mod P)."""
+    g = j % slices.shape[0]
     compression, rate = 0.0, 0.0
     for a in range(12):
-        compression += slices[j, s, ROW_H + a] * q[a]
-        rate += slices[j, s, ROW_H + a] * q_rate[a]
-    compression -= forced * slices[j, s, ERROR]
-    rate -= forced * slices[j, s, ERROR_SLOPE] * roll_rate
-    return compression, slices[j, s, STIFFNESS] * compression + slices[j, s, DAMPING] * rate
+        compression += slices[g, s, ROW_H + a] * q[a]
+        rate += slices[g, s, ROW_H + a] * q_rate[a]
+    compression -= forced * errors[j, s, ERROR]
+    rate -= forced * errors[j, s, ERROR_SLOPE] * roll_rate
+    return compression, slices[g, s, STIFFNESS] * compression + slices[g, s, DAMPING] * rate
 
 
 @njit(cache=True)
-def blended_slice_loads(slices: np.ndarray, phase: float, roll_rate: float, q: np.ndarray, q_rate: np.ndarray,
-                        forced: float, out: np.ndarray) -> None:
-    """Mesh loads (12,) of the unilateral law into ``out`` at ``phase`` (periods of the slice tables; periodic) for the
-    12 mesh coordinates ``q``, ``q_rate``: sum over the slices in contact of N_s w_s at the two nodes around the
-    phase, blended linearly (module docstring). ``forced`` scales the unloaded error (eps and its slope)."""
-    j0, j1, w = periodic_cell(phase, slices.shape[0])
+def blended_slice_loads(slices: np.ndarray, errors: np.ndarray, phase: float, roll_rate: float, q: np.ndarray,
+                        q_rate: np.ndarray, forced: float, out: np.ndarray) -> None:
+    """Mesh loads (12,) of the unilateral law into ``out`` at ``phase`` (error periods; periodic) for the 12 mesh
+    coordinates ``q``, ``q_rate``: sum over the slices in contact of N_s w_s at the two nodes around the phase,
+    blended linearly (module docstring); ``slices``, ``errors`` of :func:`slice_tables`. ``forced`` scales the
+    unloaded error (eps and its slope)."""
+    j0, j1, w = periodic_cell(phase, errors.shape[0])
     for a in range(12):
         out[a] = 0.0
     for j, weight in ((j0, 1.0 - w), (j1, w)):
         for s in range(slices.shape[1]):
-            if slices[j, s, STIFFNESS] == 0.0:
+            if slices[j % slices.shape[0], s, STIFFNESS] == 0.0:
                 continue
-            compression, load = _slice_load(slices, j, s, q, q_rate, forced, roll_rate)
+            compression, load = _slice_load(slices, errors, j, s, q, q_rate, forced, roll_rate)
             if not in_contact(compression, load):
                 continue
             load *= weight
             for a in range(12):
-                out[a] += load * slices[j, s, ROW_W + a]
+                out[a] += load * slices[j % slices.shape[0], s, ROW_W + a]
 
 
 @njit(cache=True)
-def slice_record(slices: np.ndarray, phase: np.ndarray, roll_rate: float, q: np.ndarray, q_rate: np.ndarray,
-                 forced: float) -> np.ndarray:
+def slice_record(slices: np.ndarray, errors: np.ndarray, phase: np.ndarray, roll_rate: float, q: np.ndarray,
+                 q_rate: np.ndarray, forced: float) -> np.ndarray:
     """(4, samples) along a record (``phase`` (N,), ``q``, ``q_rate`` (N, 12)), blended between the nodes as the law:
     the line length on the path (m), the line length in contact (m), the mesh's normal load sum N_s (N) and the
     smallest linear line load L_s / dl_s of a slice on the path (N/m; negative where a slice has lifted)."""
     out = np.zeros((4, phase.shape[0]))
     for n in range(phase.shape[0]):
-        j0, j1, w = periodic_cell(phase[n], slices.shape[0])
+        j0, j1, w = periodic_cell(phase[n], errors.shape[0])
         lowest = math.inf
         for j, weight in ((j0, 1.0 - w), (j1, w)):
             for s in range(slices.shape[1]):
-                if slices[j, s, STIFFNESS] == 0.0:
+                g = j % slices.shape[0]
+                if slices[g, s, STIFFNESS] == 0.0:
                     continue
-                compression, load = _slice_load(slices, j, s, q[n], q_rate[n], forced, roll_rate)
-                out[0, n] += weight * slices[j, s, LENGTH]
-                lowest = min(lowest, load / slices[j, s, LENGTH])
+                compression, load = _slice_load(slices, errors, j, s, q[n], q_rate[n], forced, roll_rate)
+                out[0, n] += weight * slices[g, s, LENGTH]
+                lowest = min(lowest, load / slices[g, s, LENGTH])
                 if in_contact(compression, load):
-                    out[1, n] += weight * slices[j, s, LENGTH]
+                    out[1, n] += weight * slices[g, s, LENGTH]
                     out[2, n] += weight * load
         out[3, n] = lowest
     return out

@@ -37,11 +37,12 @@ MAX_ENTRIES = 32
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address, per-pair table address and the address of its
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
 #: of its stiffness factors (0: none) and their address
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 14
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 15
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
 HELICAL_ERRORS = TAIL + 8
-#: a helical mesh with the unilateral law (gearmj.mesh.helical_contact): nodes (0: linear), slices, slice-table address
+#: a helical mesh with the unilateral law (gearmj.mesh.helical_contact): error-period nodes (0: linear), slices, and
+#: the addresses of the slice rows (one cycle, the P stiffness samples) and of the slice errors
 HELICAL_CONTACT = TAIL + 11
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
@@ -134,9 +135,11 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
                 tables.append(errors)
             if mesh.nonlinear:  # the unilateral law per contact-line slice (errors in the slices) over the period
                 slices = np.ascontiguousarray(mesh.slices, dtype=np.float64)
-                ints[m, HELICAL_CONTACT:HELICAL_CONTACT + 3] = slices.shape[0], slices.shape[1], slices.ctypes.data
+                errors = np.ascontiguousarray(mesh.slice_errors, dtype=np.float64)
+                ints[m, HELICAL_CONTACT:HELICAL_CONTACT + 4] = (errors.shape[0], slices.shape[1], slices.ctypes.data,
+                                                                errors.ctypes.data)
                 floats[m, CONTACT] = mesh.table_pitch
-                tables.append(slices)
+                tables += [slices, errors]
             if factors is not None:  # K_j = L_j R_j^T of low rank: the law reads the factors
                 ints[m, TAIL + 6:TAIL + 8] = factors.shape[3], factors.ctypes.data
                 tables.append(factors)
@@ -212,9 +215,10 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
                 out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
             continue
         if ints[m, HELICAL_CONTACT] > 0:  # the unilateral helical law on its slice tables
-            slices = carray(f64_at(ints[m, HELICAL_CONTACT + 2]), (ints[m, HELICAL_CONTACT], ints[m, HELICAL_CONTACT + 1],
-                                                                  SLICE_ROW))
-            blended_slice_loads(slices, roll / floats[m, CONTACT], roll_rate, local, local_rate, forced, loads)
+            nodes, count_s = ints[m, HELICAL_CONTACT], ints[m, HELICAL_CONTACT + 1]
+            slices = carray(f64_at(ints[m, HELICAL_CONTACT + 2]), (samples, count_s, SLICE_ROW))
+            errors = carray(f64_at(ints[m, HELICAL_CONTACT + 3]), (nodes, count_s, 2))
+            blended_slice_loads(slices, errors, roll / floats[m, CONTACT], roll_rate, local, local_rate, forced, loads)
             for k in range(count):
                 out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
             continue
@@ -251,7 +255,8 @@ def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, rol
         s, rate = (roll or {}).get(mesh.name, (mesh.roll_speed * clock + mesh.roll_offset, mesh.roll_speed))
         if mesh.nonlinear and mesh.kind == "helical":
             loads = np.zeros(12)
-            blended_slice_loads(mesh.slices, s / mesh.table_pitch, rate, local, local_rate, 1.0, loads)
+            blended_slice_loads(mesh.slices, mesh.slice_errors, s / mesh.table_pitch, rate, local, local_rate, 1.0,
+                                loads)
             np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
             continue
         if mesh.nonlinear:

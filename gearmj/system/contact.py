@@ -99,7 +99,7 @@ def helical_contact_block(mesh, time: np.ndarray, q: np.ndarray, q_rate: np.ndar
     linear slice load per unit line length (negative: a slice the linear law would let pull); never event-located."""
     local = q[:, list(mesh.indices)] @ mesh.selection.T
     local_rate = q_rate[:, list(mesh.indices)] @ mesh.selection.T
-    record = slice_record(mesh.slices, _roll(mesh, time, roll) / mesh.table_pitch, mesh.roll_speed,
+    record = slice_record(mesh.slices, mesh.slice_errors, _roll(mesh, time, roll) / mesh.table_pitch, mesh.roll_speed,
                           np.ascontiguousarray(local), np.ascontiguousarray(local_rate), 1.0)
     path, touching, normal = record[0], record[1], record[2]
     lifted = touching < path * (1.0 - 1e-9)
@@ -122,6 +122,9 @@ def contact_block(contact, names: list[str], statistics: dict, back_side_impacts
         "back_side_impacts": back_side_impacts, "contact_lost": lost, "event_located": located}
 
 
+PAIR_PATH = "a pair's path"
+
+
 def contact_messages(blocks: dict) -> list[str]:
     """The terminal lines of the meshes that lost contact (one per mesh)."""
     lines = []
@@ -134,5 +137,5 @@ def contact_messages(blocks: dict) -> list[str]:
                      f"({block['back_side_impacts']} back-side) in the analysed periods, peak impact load "
                      f"{max(block['impact_load_n']):.4g} N, least time in contact "
                      f"{100 * min(block['time_in_contact']):.1f} % of "
-                     f"{'the contact lines on the path' if block['pairs'] == ['face'] else 'a pair' + chr(39) + 's path'}.")
+                     f"{'the contact lines on the path' if block['pairs'] == ['face'] else PAIR_PATH}.")
     return lines

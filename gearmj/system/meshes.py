@@ -87,7 +87,7 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
         if pair.mesh.contact != "linear":  # unilateral: the slices of the contact lines apart
             law |= {"contact": MeshContact(pair.mesh.contact, contact_law(pair.mesh.contact), 0.0,
                                            np.zeros((7, 0, 1)), geom.operating_pressure_angle),
-                    "slices": helical_slices(train, mesh, geom, tables)}
+                    **dict(zip(("slices", "slice_errors"), helical_slices(train, mesh, geom, tables)))}
     else:
         cycle = mesh_cycle(pair, geom, stiffness) if cycle is None else cycle
         law = {"cycle": cycle, "helical": None,
@@ -105,12 +105,11 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
                       frame=mesh.frame, **law)
 
 
-def helical_slices(train: GearTrain, mesh: MeshPart, geom, tables) -> np.ndarray:
-    """The slice rows of the 12-DOF helical contact law (:func:`gearmj.mesh.helical_contact.slice_tables`) over the
-    error period (one mesh cycle without errors), on the nodes of ``tables``."""
-    positions = tables.stiffness.shape[0]
-    errors = slice_errors(train, mesh, geom, positions, tables.mean_stiffness, warn=False, **SLICE_RULE)
+def helical_slices(train: GearTrain, mesh: MeshPart, geom, tables) -> tuple[np.ndarray, np.ndarray]:
+    """The slice rows (one mesh cycle) and slice errors (the error period; one cycle without errors) of the 12-DOF
+    helical contact law (:func:`gearmj.mesh.helical_contact.slice_tables`) on the nodes of ``tables``."""
+    errors = slice_errors(train, mesh, geom, tables.stiffness.shape[0], tables.mean_stiffness, warn=False,
+                          **SLICE_RULE)
     if errors is None:
-        return slice_tables(mesh.pair, tables, np.arange(positions) * (geom.base_pitch / positions))
-    roll, _, error, slope, _ = errors
-    return slice_tables(mesh.pair, tables, roll, error, slope)
+        return slice_tables(mesh.pair, tables)
+    return slice_tables(mesh.pair, tables, errors[2], errors[3])
