@@ -53,7 +53,7 @@ def _kernel_run(system, cycles: int, steps: int) -> np.ndarray:
 
 def test_pressed_slices_give_the_linear_law():
     """NASA helical pair, 2000 lb-in at 3000 rpm, mesh damping 0.2 (no slice lifts): the unilateral law's
-    trajectory over 20 mesh cycles equals the linear law's to 1e-10 of the DTE (measured 3e-13), and the run says
+    trajectory over 20 mesh cycles equals the linear law's to 1e-10 of the DTE (measured 1.8e-13), and the run says
     no contact was lost."""
     settings = ['operating.speed="3000 rpm"', "damping.mesh_ratio=0.2"]
     linear, unilateral = (compile_system(load_train(HELICAL, settings + extra), 12) for extra in ([], UNILATERAL))
