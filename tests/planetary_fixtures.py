@@ -15,11 +15,11 @@ from pathlib import Path
 TEMPLATE = """
 name = "Lin & Parker (1999) Table 1 with teeth"
 [drive]
-shaft = "input"
+shaft = "{drive_shaft}"
 torque = "{torque} N*m"
 speed = "{speed} rpm"
 [load.out]
-shaft = "output"
+shaft = "{load_shaft}"
 [shaft.input]
 [shaft.output]
 [friction]
@@ -71,9 +71,11 @@ def lin_parker_train(tmp_path: Path, planets: int = 4, *, single_pair: float = 1
                      torque: float = 100.0, mu: float = 0.0, positions: int = 240, steps: int = 480,
                      teeth: tuple[int, int, int] = (36, 24, 84), held: str = "ring", hold: float | None = 1e9,
                      sun_bearing: float = 1e8, ring_bearing: float = 1e8, carrier_bearing: float = 1e8,
-                     tangential_pin_errors: tuple[float, ...] = (), bearing_ratio: float = 0.02) -> Path:
-    """Write :data:`TEMPLATE` (``held``: "ring" or "carrier", on ``hold`` N/m on its u, None: rigid) and return its
-    path."""
+                     tangential_pin_errors: tuple[float, ...] = (), bearing_ratio: float = 0.02,
+                     driven: str = "sun") -> Path:
+    """Write :data:`TEMPLATE` (``held``: "ring" or "carrier", on ``hold`` N/m on its u, None: rigid; ``driven``:
+    "sun", or "other" for the drive on the second member's shaft and the load on the sun's) and return its path;
+    ``torque`` and ``speed`` are the drive's."""
     z_s, z_p, z_r = teeth
     module, alpha = 3e-3, math.radians(24.6)
     base = {z: z * module / 2 * math.cos(alpha) for z in teeth}
@@ -89,6 +91,7 @@ def lin_parker_train(tmp_path: Path, planets: int = 4, *, single_pair: float = 1
     errors = ("tangential_pin_errors = [" + ", ".join(f'"{e} m"' for e in tangential_pin_errors) + "]"
               if tangential_pin_errors else "")
     text = TEMPLATE.format(
+        drive_shaft="input" if driven == "sun" else "output", load_shaft="output" if driven == "sun" else "input",
         planets=planets, single_pair=single_pair, bearing_ratio=bearing_ratio, speed=speed, torque=torque, mu=mu, positions=positions,
         steps=steps, pin_errors=errors, z_s=z_s, z_p=z_p, z_r=z_r, sun_inertia=0.39 * base[z_s] ** 2,
         planet_inertia=0.61 * base[z_p] ** 2, ring_inertia=3.00 * base[z_r] ** 2, carrier_inertia=6.29 * carrier**2,
@@ -96,7 +99,7 @@ def lin_parker_train(tmp_path: Path, planets: int = 4, *, single_pair: float = 1
         carrier_bearing=_bearing(carrier_bearing),
         ring_connection=held_text if held == "ring" else out_text,
         carrier_connection=held_text if held == "carrier" else out_text)
-    path = tmp_path / f"lin_parker_{planets}_{held}.toml"
+    path = tmp_path / f"lin_parker_{planets}_{held}_{driven}.toml"
     path.write_text(text)
     return path
 

@@ -2,7 +2,7 @@
 
 With N identical, equally spaced planets the set is invariant under a turn of 2 pi / N combined with a time shift:
 planet n + 1 runs the meshes of planet n one lag gamma_2 T later (gamma_2 = frac(z_s / N), Parker & Lin 2004), so
-the periodic response obeys x(t + gamma_2 T) = S x(t), with S moving every planet's coordinates on to the next
+the periodic response obeys x(t + gamma_2 T) = S x(t) (S^-1 for a set running backwards), with S moving every planet's coordinates on to the next
 planet and turning the central members' translations by 2 pi / N in the carrier frame (the hinges stay).
 
 * Sequential phasing (z_s mod N = k != 0): with j k = 1 (mod N), x(t + T/N) = S^j x(t). Shooting over T/N with the
@@ -78,7 +78,9 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
             turn[source, source] = 0.0
             turn[target, source] = 1.0
     gamma = mesh_lags(part.geometry)[0][1] if count > 1 else 0.0
-    return CyclicSymmetry(turn, count, round(gamma * count) % count)
+    # a set running backwards (driven at the carrier or the ring) meets the same lags in the opposite time order:
+    # x(t + gamma T) = S^-1 x(t)
+    return CyclicSymmetry(turn, count, round(part.direction * gamma * count) % count)
 
 
 #: largest chord correction |a_1 - a_0| / |a_0| carried by the Magnus pieces instead of kernel runs (its own error is

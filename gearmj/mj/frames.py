@@ -121,7 +121,7 @@ def _set_entries(record: SystemPlanetary, index: dict[str, int], mapped: np.ndar
         if carrier is not None:
             sense = member_sense(part, "carrier")
             add(tangential, carrier, r_c * sense)
-            add(spin, carrier, -sense)
+            add(spin, carrier, -sense * part.direction)  # the planet's hinge turns along -direction
     return entries
 
 

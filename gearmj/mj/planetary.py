@@ -95,7 +95,7 @@ class SetBuilder:
             ET.SubElement(body, "joint", name=f"{name}_{axis}", type="slide",
                           axis=_fmt([math.cos(direction), math.sin(direction), 0]), stiffness=_fmt(spring.stiffness),
                           damping=_fmt(spring.damping), springref=_fmt(spring.offset))
-        self.builder.joint(body, f"{name}_rot", "hinge", _fmt([0, 0, -part.sense]))
+        self.builder.joint(body, f"{name}_rot", "hinge", _fmt([0, 0, -part.sense * part.direction]))  # along its turn
         inertia = pset.planet.polar_inertia
         ET.SubElement(body, "inertial", pos="0 0 0", mass=_fmt(pset.planet.mass),
                       diaginertia=_fmt([inertia / 2, inertia / 2, inertia]))

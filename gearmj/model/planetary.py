@@ -1,15 +1,19 @@
 """A planetary set as a part of a gear train: its checks, kinematics, static torques and resolved form.
 
-In the train a set is an edge from the shaft of its sun (the input, on the drive side) to the shaft of its output
-member; the third member is held by the housing. Kinematics (Willis, z_s (w_s - w_c) = -z_r (w_r - w_c)):
+In the train a set is an edge between the shaft of its sun and the shaft of its second member (the one that is
+neither the sun nor held); the third member is held by the housing. Kinematics (Willis, z_s (w_s - w_c) =
+-z_r (w_r - w_c)):
 
-* ring held, carrier output: w_c = w_s z_s / (z_s + z_r), same sense as the sun;
-* carrier held (a star set), ring output: w_r = -w_s z_s / z_r, the opposite sense.
+* ring held: w_c = w_s z_s / (z_s + z_r), same sense as the sun;
+* carrier held (a star set): w_r = -w_s z_s / z_r, the opposite sense.
 
-Static torques (frictionless): the output torque is T_s w_s / |w_out| (power balance), the held member reacts the
-difference. Power must flow sun -> planets -> ring in the carrier frame, which is the case for both arrangements
-above; a set driven at the carrier or the ring (a speed increaser), a held sun or a differential (no member held)
-is refused with a sentence naming the part. :func:`planetary_part` builds the phase-A description
+Either end may be the drive side. Driven at the sun (a reducer) the power flows sun -> planets -> ring in the
+carrier frame; driven at the carrier (ring held) or the ring (carrier held), the sun is the output (a step-up
+set, e.g. a wind-turbine stage): the same set running backwards (:mod:`gearmj.planetary.model`, ``direction =
+-1``), with the same static loads on the same flanks. Static torques (frictionless, Willis): T_s : T_r : T_c =
+1 : z_r / z_s : -(1 + z_r / z_s); the train's power balance gives the sun's from the load behind the set (sun
+out) or the output's over the speed ratio (sun in). A held sun and a differential (no member held) are refused
+with a sentence naming the part. :func:`planetary_part` builds the phase-A description
 (:class:`gearmj.planetary.model.PlanetarySet`) of a set at its operating point in the train and runs the phase-A
 geometry checks (assembly, centre distances, interference, neighbours), their errors named by the part.
 """
@@ -25,8 +29,8 @@ from gearmj.errors import ModelError
 from gearmj.model.planetary_schema import MEMBERS, PlanetaryInput
 from gearmj.model.schema import Gear, Support
 
-#: members that may be held, and the output member of each
-OUTPUT_OF = {"ring": "carrier", "carrier": "ring"}
+#: members that may be held, and the second member (on a shaft, besides the sun) of each
+OTHER_OF = {"ring": "carrier", "carrier": "ring"}
 
 
 @dataclass(frozen=True)
@@ -38,7 +42,7 @@ class MemberPart:
     fixed: bool
     joint_stiffness: float          # to its shaft, or of the hold, N m/rad (inf: rigid)
     joint_damping_ratio: float
-    speed: float                    # nominal speed in the sun's sense, rad/s (negative: turns against the sun)
+    speed: float                    # nominal speed in the sense of the sun's static torque, rad/s
     bearing_stiffness: float        # isotropic housing bearing, N/m (inf: rigid, 0: floating)
 
 
@@ -50,8 +54,8 @@ class PlanetaryPart:
     pset: object                    # gearmj.planetary.model.PlanetarySet (sun torque and speed, held member)
     geometry: object                # gearmj.planetary.geometry.PlanetaryGeometry (checked)
     members: dict[str, MemberPart]
-    output: str                     # "carrier" | "ring"
-    sense: float                    # +1: the sun turns about world +z (counter-clockwise)
+    output: str                     # "carrier" | "ring" (driven at the sun) | "sun" (driven at the other member)
+    sense: float                    # +1: the sun's static torque is about world +z (counter-clockwise)
     position: tuple[float, float]   # the set's axis in the world xy plane, m
     axial: float                    # world z of the mid-face, m
     angle: float                    # world polar angle of planet 1 at t = 0, rad
@@ -67,8 +71,23 @@ class PlanetaryPart:
         return self.pset.operating.fixed
 
     @property
+    def direction(self) -> int:
+        """+1: driven at the sun; -1: driven at the other member, the set running backwards (module doc)."""
+        return self.pset.operating.direction
+
+    @property
+    def input(self) -> str:
+        """The driven member: the sun, or the carrier (ring held) / the ring (carrier held)."""
+        return OTHER_OF[self.fixed] if self.output == "sun" else "sun"
+
+    @property
     def sun_shaft(self) -> str:
         return self.members["sun"].shaft
+
+    @property
+    def other_shaft(self) -> str:
+        """The shaft of the member that is neither the sun nor held."""
+        return self.members[OTHER_OF[self.fixed]].shaft
 
     @property
     def output_shaft(self) -> str:
@@ -76,9 +95,10 @@ class PlanetaryPart:
 
     @property
     def mesh_period(self) -> float:
-        """The period of every mesh of the set in the carrier frame, lambda / (r_bs (w_s - w_c)), s."""
+        """The period of every mesh of the set in the carrier frame, lambda / (r_bs |w_s - w_c|), s."""
         sun = self.geometry.sun_mesh
-        return sun.base_pitch / (sun.pinion.base_radius * (self.members["sun"].speed - self.members["carrier"].speed))
+        relative = abs(self.members["sun"].speed - self.members["carrier"].speed)
+        return sun.base_pitch / (sun.pinion.base_radius * relative)
 
     def world_angle(self, psi: float) -> float:
         """World polar angle at t = 0 of the carrier-frame angle ``psi`` (measured in the sun's sense), rad."""
@@ -94,8 +114,8 @@ def held_member(name: str, set_input: PlanetaryInput) -> str:
         if member.fixed and member.shaft is not None:
             raise ModelError(f"{prefix}.{m}: give either shaft = {member.shaft!r} or fixed = true, not both.")
     if "sun" in held:
-        raise ModelError(f"{prefix}.sun.fixed = true: a held sun is not supported (the sun drives the set); hold the "
-                         "ring or the carrier.")
+        raise ModelError(f"{prefix}.sun.fixed = true: a held sun is not supported (sets with the ring or the "
+                         "carrier held are); hold the ring or the carrier.")
     if len(held) != 1:
         raise ModelError(f"{prefix}: {'no member is' if not held else 'both ring and carrier are'} held; hold exactly "
                          "one of ring and carrier (fixed = true) and connect the other to a shaft (a differential "
@@ -177,9 +197,10 @@ def _module(set_input: PlanetaryInput) -> float:
 
 
 def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_speed: float, sense: float,
-                   position: tuple[float, float], oil_temperature: float) -> PlanetaryPart:
-    """The resolved set ``name`` driven at its sun by ``sun_torque`` (N m) at ``sun_speed`` (rad/s > 0) turning in
-    ``sense`` about world z, on the axis ``position``; phase-A checks with the part named in the errors."""
+                   position: tuple[float, float], oil_temperature: float, direction: int = 1) -> PlanetaryPart:
+    """The resolved set ``name`` with the static torque ``sun_torque`` (N m) on its sun about ``sense`` (world z),
+    the sun turning at ``sun_speed`` (rad/s > 0) along it (``direction`` +1, driven at the sun) or against it (-1,
+    driven at the other member), on the axis ``position``; phase-A checks with the part named in the errors."""
     from gearmj.planetary.geometry import planetary_geometry
     from gearmj.planetary.meshes import check_method
     from gearmj.planetary.model import Carrier, PlanetaryOperating, PlanetarySet, RingGear, kinematics
@@ -187,8 +208,8 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
     prefix = f"planetary.{name}"
     fixed = held_member(name, set_input)
     if not sun_torque > 0:
-        raise ModelError(f"{prefix}: the static torque on the sun is {sun_torque:.6g} N m; the sun must be driven "
-                         "(a positive torque from the drive side).")
+        raise ModelError(f"{prefix}: the static torque on the sun is {sun_torque:.6g} N m; the set must transmit "
+                         "a positive torque (from the drive side to a load).")
 
     def support(member) -> Support:
         return Support(bearing_stiffness_x=member.bearing_stiffness, bearing_stiffness_y=member.bearing_stiffness)
@@ -216,7 +237,7 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
     hold = getattr(set_input, fixed).torsional_stiffness
     operating = PlanetaryOperating(sun_torque=sun_torque, sun_speed=sun_speed, fixed=fixed,
                                    fixed_stiffness=math.inf if hold is None else hold,
-                                   oil_temperature=oil_temperature)
+                                   oil_temperature=oil_temperature, direction=direction)
     pset = PlanetarySet(sun=sun, planet=planet_gear, ring=ring, carrier=carrier, planets=set_input.planets,
                         module=_module(set_input), operating=operating, pressure_angle=set_input.pressure_angle,
                         planet_angles=set_input.planet_angles, center_distance=set_input.center_distance,
@@ -240,7 +261,8 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
         geom.ring_mesh.gear.root_radius + 6 * module
     count = set_input.planets
     errors = tuple(zip(planet.radial_pin_errors or (0.0,) * count, planet.tangential_pin_errors or (0.0,) * count))
-    return PlanetaryPart(name, pset, geom, members, OUTPUT_OF[fixed], sense, position, set_input.position,
+    output = OTHER_OF[fixed] if direction > 0 else "sun"
+    return PlanetaryPart(name, pset, geom, members, output, sense, position, set_input.position,
                          set_input.angle, rim, errors)
 
 

@@ -69,10 +69,13 @@ def resolve_train(file: TrainFile) -> GearTrain:
         teeth |= {g: a for g, a in tooth_angles(part, geoms[name]).items() if g not in teeth}
         meshes[name] = part
     meshes = {name: meshes[name] for name in file.mesh}  # file order: the first mesh is the reference
-    sets = {name: planetary_part(name, given, torques[f"planetary.{name}"], abs(omega[given.sun.shaft]),
-                                 1.0 if omega[given.sun.shaft] > 0 else -1.0,
-                                 tuple(float(v) for v in positions[given.sun.shaft]), file.operating.oil_temperature)
-            for name, given in file.planetary.items()}
+    sets = {}
+    for name, given in file.planetary.items():  # the sun on the load side: the set runs backwards
+        direction = -1 if parent[given.sun.shaft] == ("planetary", name) else 1
+        sets[name] = planetary_part(name, given, torques[f"planetary.{name}"], abs(omega[given.sun.shaft]),
+                                    direction * (1.0 if omega[given.sun.shaft] > 0 else -1.0),
+                                    tuple(float(v) for v in positions[given.sun.shaft]),
+                                    file.operating.oil_temperature, direction)
     _check_geometry(file, shaft_of, geoms, positions, meshes, sets)
     turning = [name for name, part in sets.items() if part.fixed == "ring"]
     if turning and (file.drive.type == "speed" or any(load.torque_per_speed > 0 for load in file.load.values())):
@@ -95,7 +98,7 @@ def resolve_train(file: TrainFile) -> GearTrain:
 
 
 def _output(given):
-    """The output member's table of a set (the member that is neither the sun nor held)."""
+    """The table of a set's second member (neither the sun nor held: the output when driven at the sun)."""
     return given.carrier if given.ring.fixed else given.ring
 
 
@@ -254,13 +257,11 @@ def _speeds(file, shaft_of, geoms, order, parent) -> dict[str, float]:
             other = next(s for s in file.coupling[name].shafts if s != shaft)
             omega[shaft] = omega[other]
             continue
-        if kind == "planetary":
+        if kind == "planetary":  # driven at the sun, or at the other member (the sun then the output)
             given = file.planetary[name]
-            if given.sun.shaft == shaft:
-                raise ModelError(f"planetary.{name}: its sun's shaft {shaft!r} is on the load side (the drive "
-                                 "reaches it through the set's output), so the set would run as a speed increaser; "
-                                 "only sets driven at the sun are supported.")
-            omega[shaft] = omega[given.sun.shaft] * _edge_ratio(kind, name, geoms, file.planetary)
+            ratio = _edge_ratio(kind, name, geoms, file.planetary)
+            omega[shaft] = omega[_output(given).shaft] / ratio if given.sun.shaft == shaft else \
+                omega[given.sun.shaft] * ratio
             continue
         mesh, geom = file.mesh[name], geoms[name]
         if shaft_of[mesh.pinion] == shaft:
@@ -290,8 +291,9 @@ def _static_torques(file, shaft_of, geoms, order, parent) -> dict[str, float]:
             elif kind == "mesh" and shaft_of[file.mesh[name].pinion] == shaft:
                 ratio = geoms[name].pinion.base_radius / geoms[name].gear.base_radius
                 a, b = a + ratio * demand[child][0], b + ratio * demand[child][1]
-            elif kind == "planetary" and file.planetary[name].sun.shaft == shaft:
+            elif kind == "planetary" and shaft in (file.planetary[name].sun.shaft, _output(file.planetary[name]).shaft):
                 ratio = abs(_edge_ratio(kind, name, geoms, file.planetary))  # power balance T_s w_s = T_out w_out
+                ratio = ratio if file.planetary[name].sun.shaft == shaft else 1 / ratio
                 a, b = a + ratio * demand[child][0], b + ratio * demand[child][1]
         demand[shaft] = (a, b)
     a, b = demand[file.drive.shaft]
@@ -310,10 +312,11 @@ def _static_torques(file, shaft_of, geoms, order, parent) -> dict[str, float]:
     torques |= {f"load.{n}": (value if load.torque is None else load.torque) for n, load in file.load.items()}
     for shaft in order[1:]:
         kind, name = parent[shaft]
-        if kind in ("mesh", "planetary"):
+        if kind in ("mesh", "planetary"):  # a mesh's pinion torque; a set's sun torque
             ratio = abs(_edge_ratio(kind, name, geoms, file.planetary))
-            torques[name if kind == "mesh" else f"planetary.{name}"] = ratio * (demand[shaft][0] +
-                                                                              demand[shaft][1] * value)
+            sun_out = kind == "planetary" and file.planetary[name].sun.shaft == shaft
+            torques[name if kind == "mesh" else f"planetary.{name}"] = (1.0 if sun_out else ratio) * (
+                demand[shaft][0] + demand[shaft][1] * value)
     return torques
 
 
@@ -325,8 +328,9 @@ def _positions(file, shaft_of, geoms, order, parent, omega) -> dict[str, np.ndar
         if kind == "coupling":
             positions[shaft] = positions[next(s for s in file.coupling[name].shafts if s != shaft)]
             continue
-        if kind == "planetary":  # coaxial with the sun
-            positions[shaft] = positions[file.planetary[name].sun.shaft]
+        if kind == "planetary":  # coaxial: the sun's shaft and the other member's
+            given = file.planetary[name]
+            positions[shaft] = positions[_output(given).shaft if given.sun.shaft == shaft else given.sun.shaft]
             continue
         mesh = file.mesh[name]
         pinion_shaft = shaft_of[mesh.pinion]

@@ -12,12 +12,18 @@ a planet have the same base pitch and, in the carrier frame, the same mesh perio
   :func:`gearmj.friction.signed_friction_coefficient` on the internal geometry (concave ring flank,
   same-sense rolling); the same damping law with the planet-ring effective mass.
 
+A set running backwards (``operating.direction = -1``: driven at the carrier or the ring, the sun the output)
+has the same loads on the same flanks, and every contact point runs its path of contact the other way: the
+tables are those of the forward set with the sign of mu reversed (the sliding reverses with the speeds; He 2.10's
+sgn(X - L_XP) is the forward sliding direction), and the system runs them at a negative roll speed.
+
 Table rows (``gearmj.mesh.TABLE_NAMES``): PINION_ARM is X (sun, resp. planet), GEAR_ARM the other
 member's arm L_XY - X (on the planet; on the ring the signed -(X + L_T) of ISO 21771).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +31,7 @@ import numpy as np
 from gearmj.errors import ModelError
 from gearmj.friction import signed_friction_coefficient
 from gearmj.mesh import MeshCycle, make_cycle, mesh_cycle, mesh_damping
+from gearmj.mesh.spur import MU
 from gearmj.model.schema import GearPair
 from gearmj.planetary.geometry import PlanetaryGeometry, planetary_geometry
 from gearmj.planetary.model import PlanetarySet, ring_pair, sun_pair
@@ -100,4 +107,13 @@ def planetary_meshes(pset: PlanetarySet, geom: PlanetaryGeometry | None = None,
     k = np.asarray(static.pair_stiffness, dtype=float)
     c = mesh_damping(k, pset.damping.mesh_ratio, ring_effective_mass(pset, geom))
     ring = make_cycle(ring_geom, k, c, mu, np.zeros_like(k), static.pair_load, static.ste, static.torque)
+    if pset.operating.direction < 0:
+        sun, ring = _backwards(sun), _backwards(ring)
     return PlanetaryMeshes(geom, sun, ring)
+
+
+def _backwards(cycle: MeshCycle) -> MeshCycle:
+    """``cycle`` for the set running backwards (module doc): mu with its sign reversed."""
+    tables = cycle.tables.copy()
+    tables[MU] = -tables[MU]
+    return dataclasses.replace(cycle, tables=np.ascontiguousarray(tables))

@@ -3,9 +3,13 @@
 A set is a sun, N identical planets on a carrier and a ring. The sun and the planets are ordinary
 :class:`gearmj.model.schema.Gear` objects (their ``support`` is, for the sun, its bearing to the housing
 and, for a planet, its bearing on the carrier pin: ``bearing_stiffness_x`` radial, ``_y`` tangential);
-the ring is a :class:`RingGear`. The sun is the input (it drives in the carrier frame); either the ring
-or the carrier is held by a torsional spring (``PlanetaryOperating.fixed``), the remaining member is
-the output, whose free rotation is the set's rigid-body motion.
+the ring is a :class:`RingGear`. Either the ring or the carrier is held by a torsional spring
+(``PlanetaryOperating.fixed``). With ``direction = +1`` the sun is the input (it drives in the carrier frame)
+and the remaining member the output, whose free rotation is the set's rigid-body motion. With
+``direction = -1`` the same set runs backwards: every speed is reversed and every static torque kept, so the
+remaining member (the carrier with the ring held, the ring with the carrier held) drives and the sun is the
+output (a step-up set); in the carrier frame the ring then drives the planets, which drive the sun, on the
+same flanks, and every contact point runs its path of contact the other way.
 
 ``sun_pair`` and ``ring_pair`` give each mesh as a :class:`GearPair` at its carrier-frame operating
 point (sun-planet: pinion = sun; ring-planet: pinion = planet, gear = the ring), the form the stiffness,
@@ -55,13 +59,17 @@ class Carrier:
 
 @dataclass(frozen=True, kw_only=True)
 class PlanetaryOperating:
-    """Sun input torque and speed; the member held (``fixed``) by ``fixed_stiffness`` (N m/rad)."""
+    """Sun torque and speed magnitudes; the member held (``fixed``) by ``fixed_stiffness`` (N m/rad).
+
+    ``direction`` +1: the sun drives (its torque along its speed); -1: the set runs backwards (module doc), the sun
+    turning at ``-sun_speed`` in the sense of its static torque ``sun_torque`` (then a load on the sun)."""
 
     sun_torque: float
     sun_speed: float
     fixed: str = "ring"
     fixed_stiffness: float = 1e9 * 0.1375**2   # Lin & Parker (1999) Table 1: k_ru = 1e9 N/m at r = 137.5 mm
     oil_temperature: float = 333.15
+    direction: int = 1
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -94,20 +102,22 @@ class PlanetarySet:
 
 @dataclass(frozen=True)
 class Kinematics:
-    """Speeds (rad/s, absolute and relative to the carrier) of a set driven at the sun."""
+    """Speeds (rad/s, absolute and relative to the carrier) in the sense of the sun's static torque (all negative
+    for a set running backwards)."""
 
     sun: float
     carrier: float
     ring: float
 
     def relative(self, teeth_sun: int, teeth_planet: int, teeth_ring: int) -> dict[str, float]:
-        """Carrier-frame speeds: sun (> 0), planet and ring (both < 0, turning against the sun)."""
+        """Carrier-frame speeds: sun, planet and ring (the last two turning against the sun)."""
         sun = self.sun - self.carrier
         return {"sun": sun, "planet": -sun * teeth_sun / teeth_planet, "ring": -sun * teeth_sun / teeth_ring}
 
 
 def kinematics(pset: PlanetarySet) -> Kinematics:
-    """Absolute speeds from the sun speed and the held member (Willis: z_s (w_s - w_c) = -z_r (w_r - w_c))."""
+    """Absolute speeds from the sun speed, the held member and the direction (Willis: z_s (w_s - w_c) =
+    -z_r (w_r - w_c))."""
     op = pset.operating
     if op.fixed not in FIXED_MEMBERS:
         raise ModelError(f"operating.fixed = {op.fixed!r}: phase A holds the ring or the carrier "
@@ -116,11 +126,14 @@ def kinematics(pset: PlanetarySet) -> Kinematics:
         raise ModelError(f"operating.sun_speed = {op.sun_speed:.6g} rad/s must be positive (the sun drives).")
     if not op.sun_torque > 0:
         raise ModelError(f"operating.sun_torque = {op.sun_torque:.6g} N m must be positive (the sun drives).")
+    if op.direction not in (1, -1):
+        raise ModelError(f"operating.direction = {op.direction!r} must be +1 (the sun drives) or -1 (the set runs "
+                         "backwards, the sun is the output).")
     z_s, z_r = pset.sun.teeth, pset.ring.teeth
+    sun = op.direction * op.sun_speed
     if op.fixed == "ring":
-        carrier = op.sun_speed * z_s / (z_s + z_r)
-        return Kinematics(op.sun_speed, carrier, 0.0)
-    return Kinematics(op.sun_speed, 0.0, -op.sun_speed * z_s / z_r)
+        return Kinematics(sun, sun * z_s / (z_s + z_r), 0.0)
+    return Kinematics(sun, 0.0, -sun * z_s / z_r)
 
 
 def _pair_input(pset: PlanetarySet, center_distance: float) -> PairGeometryInput:
@@ -130,10 +143,10 @@ def _pair_input(pset: PlanetarySet, center_distance: float) -> PairGeometryInput
 def sun_pair(pset: PlanetarySet, center_distance: float | None = None) -> GearPair:
     """The sun-planet mesh of one planet as a gear pair at its carrier-frame operating point.
 
-    Pinion torque T_s / N (equal sharing, the static mean) and speed w_s - w_c.
+    Pinion torque T_s / N (equal sharing, the static mean) and speed |w_s - w_c|.
     """
     rel = kinematics(pset).relative(pset.sun.teeth, pset.planet.teeth, pset.ring.teeth)
-    op = OperatingPoint(torque=pset.operating.sun_torque / pset.planets, speed=rel["sun"],
+    op = OperatingPoint(torque=pset.operating.sun_torque / pset.planets, speed=abs(rel["sun"]),
                         oil_temperature=pset.operating.oil_temperature)
     return GearPair(pinion=pset.sun, gear=pset.planet, pair=_pair_input(pset, center_distance), operating=op,
                     name=f"{pset.name} sun-planet", friction=pset.friction, lubricant=pset.lubricant,

@@ -2,7 +2,8 @@
 
 Over one mesh period T of the carrier frame, sampled at t_j = j T / P, every sun-planet and ring-planet mesh
 runs its :class:`gearmj.mesh.MeshCycle` with its lag gamma (:mod:`gearmj.planetary.phasing`): at t_j the
-cycle roll is s = mod((j/P - gamma) lambda, lambda), read from the tables by the same periodic linear
+cycle roll is s = mod((d j/P - gamma) lambda, lambda) (d = -1 for a set running backwards,
+:mod:`gearmj.planetary.model`), read from the tables by the same periodic linear
 interpolation the engines use. Each tooth pair i adds (:mod:`gearmj.planetary.lumped`)
 
     K(t) += k_i (g - mu_i h_i) g^T,   C(t) += c_i (g - mu_i h_i) g^T,
@@ -72,19 +73,20 @@ class PlanetaryLTV:
         return loads
 
 
-def phased(tables: np.ndarray, base_pitch: float, lag: float, samples: int) -> np.ndarray:
-    """Mesh tables (7, pairs, P_table) at s = mod((j/P - lag) lambda), j = 0..P-1, interpolated along each pair
-    (:func:`gearmj.planetary.phasing.continued`): (7, P, pairs)."""
+def phased(tables: np.ndarray, base_pitch: float, lag: float, samples: int, direction: int = 1) -> np.ndarray:
+    """Mesh tables (7, pairs, P_table) at s = mod((d j/P - lag) lambda), j = 0..P-1, d = ``direction``,
+    interpolated along each pair (:func:`gearmj.planetary.phasing.continued`): (7, P, pairs)."""
     count = tables.shape[2]
-    position = np.mod(np.arange(samples) / samples - lag, 1.0) * count
+    position = np.mod(direction * np.arange(samples) / samples - lag, 1.0) * count
     j0 = np.floor(position).astype(int) % count
     weight = position - np.floor(position)
     ext = continued(tables, base_pitch)
     return np.moveaxis((1 - weight) * ext[:, :, j0] + weight * ext[:, :, j0 + 1], 1, 2)
 
 
-def phase_mesh(name: str, rows: MeshRows, cycle: MeshCycle, lag: float, samples: int) -> PhasedMesh:
-    tables = phased(cycle.tables, cycle.base_pitch, lag, samples)
+def phase_mesh(name: str, rows: MeshRows, cycle: MeshCycle, lag: float, samples: int,
+               direction: int = 1) -> PhasedMesh:
+    tables = phased(cycle.tables, cycle.base_pitch, lag, samples, direction)
     return PhasedMesh(name, rows, *(tables[row] for row in (STIFFNESS, DAMPING, MU, PINION_ARM, GEAR_ARM)))
 
 
@@ -128,13 +130,15 @@ def output_rows(params: LumpedPlanetary, reduced: Reduction) -> dict:
 
 
 def assemble_planetary(params: LumpedPlanetary, cycles: PlanetaryMeshes, sun_torque: float, period: float,
-                       samples: int, keep_last: str = "carrier_u") -> PlanetaryLTV:
-    """The periodic system of ``params`` with the phased mesh ``cycles`` over ``period`` (s) on ``samples`` points."""
+                       samples: int, keep_last: str = "carrier_u", direction: int = 1) -> PlanetaryLTV:
+    """The periodic system of ``params`` with the phased mesh ``cycles`` over ``period`` (s) on ``samples`` points
+    (``direction`` -1: the meshes run their cycles backwards)."""
     sun_lags, ring_lags = mesh_lags(cycles.geometry)
     meshes = []
     for n in range(params.planets):
         for central, cycle, lag in (("sun", cycles.sun, sun_lags[n]), ("ring", cycles.ring, ring_lags[n])):
-            meshes.append(phase_mesh(f"{central}_planet{n + 1}", mesh_rows(params, n, central), cycle, lag, samples))
+            meshes.append(phase_mesh(f"{central}_planet{n + 1}", mesh_rows(params, n, central), cycle, lag, samples,
+                                     direction))
     meshes = tuple(meshes)
     mass, damping, stiffness, force = time_invariant_parts(params)
     force = force.copy()
@@ -153,7 +157,7 @@ def planetary_system(pset: PlanetarySet, cycles: PlanetaryMeshes | None = None,
     cycles = planetary_meshes(pset) if cycles is None else cycles
     params = lumped_parameters(pset, cycles)
     rel = kinematics(pset).relative(pset.sun.teeth, pset.planet.teeth, pset.ring.teeth)
-    period = cycles.geometry.base_pitch / (params.sun.radius * rel["sun"])
+    period = cycles.geometry.base_pitch / (params.sun.radius * abs(rel["sun"]))
     keep = "carrier_u" if pset.operating.fixed == "ring" else "ring_u"
     return assemble_planetary(params, cycles, pset.operating.sun_torque, period,
-                              samples or pset.stiffness.positions, keep)
+                              samples or pset.stiffness.positions, keep, pset.operating.direction)

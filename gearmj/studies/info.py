@@ -235,7 +235,7 @@ def planetary_payload(part, cycles: int) -> dict:
         "name": part.name, "planets": part.planets, "sun_teeth": pset.sun.teeth, "planet_teeth": pset.planet.teeth,
         "ring_teeth": pset.ring.teeth, "planet_angles_rad": list(geom.planet_angles), "fixed": part.fixed,
         "output": part.output, "sun_shaft": part.sun_shaft, "output_shaft": part.output_shaft,
-        "ratio": members["sun"].speed / members[part.output].speed,
+        "ratio": members[part.input].speed / members[part.output].speed,
         "sun_speed_rpm": members["sun"].speed * rpm, "carrier_speed_rpm": members["carrier"].speed * rpm,
         "ring_speed_rpm": members["ring"].speed * rpm,
         "sun_torque_n_m": pset.operating.sun_torque, "mesh_frequency_hz": 1.0 / part.mesh_period,

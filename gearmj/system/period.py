@@ -29,7 +29,7 @@ def shaft_speed_ratios(train: GearTrain) -> dict[str, Fraction]:
     links = [(train.shaft_of(m.pinion).name, train.shaft_of(m.gear).name,
               Fraction(m.pair.pinion.teeth, m.pair.gear.teeth)) for m in train.meshes.values()]
     links += [(*c.shafts, Fraction(1)) for c in train.couplings.values()]
-    links += [(p.sun_shaft, p.output_shaft, abs(speed_ratio(p.pset.sun.teeth, p.pset.ring.teeth, p.fixed)))
+    links += [(p.sun_shaft, p.other_shaft, abs(speed_ratio(p.pset.sun.teeth, p.pset.ring.teeth, p.fixed)))
               for p in train.planetary.values()]
     while len(ratios) < len(train.shafts):
         for a, b, ratio in links:

@@ -6,6 +6,9 @@ carrier (the hinge of a gearless shaft the member is joined to rigidly, else its
 positive along the member's nominal rotation), their translations ``<set>_<member>_x/_y`` in that frame (absent on
 a rigid bearing), and for planet n its translations ``<set>_planet<n>_radial/_tangential`` and rotation
 ``<set>_planet<n>_rot`` relative to the frame (positive along its nominal rotation, which is against the sun's).
+Lin & Parker's positive sense is that of the sun's static torque: the sun's rotation, or against it for a set
+running backwards (driven at the carrier or the ring, :mod:`gearmj.planetary.model`), whose speeds, carrier-frame
+speed Omega_c and mesh roll speeds are then all negative in that sense.
 With q_LP = scale * q (u = r theta times the hinge's sense) every matrix and row of phase A maps unchanged:
 
 * springs: the housing bearings of the members (isotropic, kind ``support``), the planet pins (kind ``pin``, rows
@@ -66,7 +69,7 @@ class SystemPlanetary:
 
     @property
     def carrier_speed(self) -> float:
-        """Omega_c in the sun's sense, rad/s (0 for a star set)."""
+        """Omega_c in the sense of the sun's static torque, rad/s (0 for a star set)."""
         return self.params.carrier_speed
 
     @property
@@ -96,12 +99,14 @@ def hinge_name(part: PlanetaryPart, member: str) -> str | None:
 
 
 def member_sense(part: PlanetaryPart, member: str) -> float:
-    """+1 when the member's hinge is positive in the sun's sense, -1 against it (the ring of a star set)."""
+    """+1 when the member's hinge is positive in the sense of the sun's static torque, -1 against it (the ring of a
+    star set, every turning member of a set running backwards but the ring of a star set)."""
     return -1.0 if part.members[member].speed < 0 else 1.0
 
 
 def planet_speed(part: PlanetaryPart) -> float:
-    """The planets' speed relative to the carrier, rad/s (> 0, against the sun): r_bs (w_s - w_c) / r_bp."""
+    """The planets' speed relative to the carrier against the sense of the sun's static torque, rad/s (> 0; < 0 for a
+    set running backwards): r_bs (w_s - w_c) / r_bp."""
     geom = part.geometry.sun_mesh
     sun, carrier = part.members["sun"].speed, part.members["carrier"].speed
     return geom.pinion.base_radius * (sun - carrier) / geom.gear.base_radius
@@ -133,7 +138,7 @@ def set_coordinates(train: GearTrain, coordinates: list[Coordinate]) -> list[Coo
             coordinates += [Coordinate(f"{part.name}_planet{n}_radial", "slide", "radial", pset.planet.mass),
                             Coordinate(f"{part.name}_planet{n}_tangential", "slide", "tangential", pset.planet.mass),
                             Coordinate(f"{part.name}_planet{n}_rot", "hinge", "spin", pset.planet.polar_inertia,
-                                       planet_speed(part))]
+                                       abs(planet_speed(part)))]
         where = {c.name: i for i, c in enumerate(coordinates)}
     return coordinates
 
@@ -195,7 +200,7 @@ def _lp_map(part: PlanetaryPart, params: LumpedPlanetary, index: dict[str, int])
         p = planet_index(n)
         lp_index[p:p + 3] = (index[f"{part.name}_planet{n + 1}_radial"], index[f"{part.name}_planet{n + 1}_tangential"],
                              index[f"{part.name}_planet{n + 1}_rot"])
-        lp_scale[p + 2] = -params.planet.radius   # u_n = r_bp theta_n in the sun's sense; the hinge turns against it
+        lp_scale[p + 2] = -part.direction * params.planet.radius   # u_n = r_bp theta_n; the hinge along its rotation
         hinges[f"planet{n + 1}"] = lp_index[p + 2]
     return tuple(lp_index), tuple(lp_scale), hinges
 
@@ -257,7 +262,7 @@ def _meshes(train, part, params, cycles, lp_index, lp_scale, hinges, size) -> li
             meshes.append(SystemMesh(
                 f"{part.name}_{central}_{planet}", "spur", f"{part.name}_{pinion}", f"{part.name}_{gear}",
                 views[central], indices, np.ascontiguousarray(full[:, list(indices)]), cycle, None,
-                period=pitch / roll_speed, roll_speed=roll_speed, roll_offset=offset,
+                period=pitch / abs(roll_speed), roll_speed=roll_speed, roll_offset=offset,
                 base_pitch=pitch, pinion_radius=radii[central][0], gear_radius=radii[central][1],
                 pinion_hinge=hinges[pinion], gear_hinge=hinges.get(gear, -1), frame=np.eye(2)))
     return meshes
@@ -291,7 +296,7 @@ def _relative(part, params, lp_index, springs, meshes, size, hinges):
     for n in range(part.planets):
         p = planet_index(n)
         rigid[lp_index[p + 1]] = params.carrier.radius * omega_c
-        rigid[lp_index[p + 2]] = planet_speed(part) - omega_c
+        rigid[lp_index[p + 2]] = part.direction * (planet_speed(part) - omega_c)
         replaced.append(lp_index[p + 1])
         pin = next(s for s in springs if s.name == f"{part.name}_planet{n + 1}_pin_tangential")
         relative.append((pin.name, pin.row(size)))
