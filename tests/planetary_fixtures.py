@@ -37,7 +37,7 @@ planets = {planets}
 module = "3 mm"
 pressure_angle = "24.6 deg"
 [planetary.lp.sun]
-shaft = "input"
+{sun_connection}
 teeth = {z_s}
 face_width = "30 mm"
 mass = "0.4 kg"
@@ -73,9 +73,10 @@ def lin_parker_train(tmp_path: Path, planets: int = 4, *, single_pair: float = 1
                      sun_bearing: float = 1e8, ring_bearing: float = 1e8, carrier_bearing: float = 1e8,
                      tangential_pin_errors: tuple[float, ...] = (), bearing_ratio: float = 0.02,
                      driven: str = "sun") -> Path:
-    """Write :data:`TEMPLATE` (``held``: "ring" or "carrier", on ``hold`` N/m on its u, None: rigid; ``driven``:
-    "sun", or "other" for the drive on the second member's shaft and the load on the sun's) and return its path;
-    ``torque`` and ``speed`` are the drive's."""
+    """Write :data:`TEMPLATE` (``held``: "ring", "carrier" or "sun", on ``hold`` N/m on its u, None: rigid; the
+    forward input, the sun or with the sun held the carrier, on shaft "input", the other member on "output";
+    ``driven``: "sun" for the drive on "input" and the load on "output", "other" for the reverse) and return its
+    path; ``torque`` and ``speed`` are the drive's."""
     z_s, z_p, z_r = teeth
     module, alpha = 3e-3, math.radians(24.6)
     base = {z: z * module / 2 * math.cos(alpha) for z in teeth}
@@ -85,7 +86,7 @@ def lin_parker_train(tmp_path: Path, planets: int = 4, *, single_pair: float = 1
     l_xd = math.sqrt(tip[z_p] ** 2 - base[z_p] ** 2)
     contact = math.sqrt(tip[z_s] ** 2 - base[z_s] ** 2) - (l_xy - l_xd)      # the sun mesh's length L_AD
     ring_tip = math.sqrt((l_xd - contact + l_xy) ** 2 + base[z_r] ** 2)      # the ring mesh's L_XA = L_XD - L_AD
-    radius = {"ring": base[z_r], "carrier": carrier}[held]
+    radius = {"ring": base[z_r], "carrier": carrier, "sun": base[z_s]}[held]
     held_text = "fixed = true" + ("" if hold is None else f'\ntorsional_stiffness = "{hold * radius**2} N*m/rad"')
     out_text = 'shaft = "output"'
     errors = ("tangential_pin_errors = [" + ", ".join(f'"{e} m"' for e in tangential_pin_errors) + "]"
@@ -97,8 +98,9 @@ def lin_parker_train(tmp_path: Path, planets: int = 4, *, single_pair: float = 1
         planet_inertia=0.61 * base[z_p] ** 2, ring_inertia=3.00 * base[z_r] ** 2, carrier_inertia=6.29 * carrier**2,
         ring_tip=2 * ring_tip, sun_bearing=_bearing(sun_bearing), ring_bearing=_bearing(ring_bearing),
         carrier_bearing=_bearing(carrier_bearing),
+        sun_connection=held_text if held == "sun" else 'shaft = "input"',
         ring_connection=held_text if held == "ring" else out_text,
-        carrier_connection=held_text if held == "carrier" else out_text)
+        carrier_connection=held_text if held == "carrier" else 'shaft = "input"' if held == "sun" else out_text)
     path = tmp_path / f"lin_parker_{planets}_{held}_{driven}.toml"
     path.write_text(text)
     return path

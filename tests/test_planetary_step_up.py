@@ -160,7 +160,7 @@ def test_cli_runs_and_describes_a_carrier_driven_set(tmp_path, capsys):
     path = lin_parker_train(tmp_path, 3, speed=300.0, torque=2000.0, driven="other")
     assert main(["info", str(path), "--json"]) == 0
     payload = json.loads(capsys.readouterr().out)
-    (stage,) = payload["planetary"] if isinstance(payload["planetary"], list) else payload["planetary"].values()
+    (stage,) = payload["planetary"]
     assert stage["output"] == "sun" and stage["ratio"] == pytest.approx(1 / (1 + Z_R / Z_S), rel=1e-12)
     assert main(["run", str(path), "--json"]) == 0
     run = json.loads(capsys.readouterr().out)

@@ -122,7 +122,9 @@ def test_sets_that_cannot_be_assembled(change, message):
 def test_unsupported_options_are_refused():
     pset = example_set()
     with pytest.raises(ModelError, match="operating.fixed"):
-        kinematics(dataclasses.replace(pset, operating=dataclasses.replace(pset.operating, fixed="sun")))
+        kinematics(dataclasses.replace(pset, operating=dataclasses.replace(pset.operating, fixed="planet")))
+    with pytest.raises(ModelError, match="operating.direction"):
+        kinematics(dataclasses.replace(pset, operating=dataclasses.replace(pset.operating, direction=0)))
     relief = TipRelief(start_roll_angle=0.4, depth=10e-6)
     with pytest.raises(ModelError, match="ring.tip_relief"):
         planetary_meshes(dataclasses.replace(pset, ring=dataclasses.replace(pset.ring, tip_relief=relief)))

@@ -123,9 +123,10 @@ BROKEN = {
                                  "planetary.stage: planets = 5 cannot be equally spaced"),
     "two members held": (["planetary.stage.carrier.fixed=true"], BASE.replace('[planetary.stage.carrier]\nshaft = '
                                                                               '"output"', '[planetary.stage.carrier]'),
-                         "planetary.stage: both ring and carrier are held"),
-    "held sun": (["planetary.stage.sun.fixed=true"], BASE.replace('shaft = "input"\nteeth = 28', 'teeth = 28'),
-                 "planetary.stage.sun.fixed = true: a held sun is not supported"),
+                         "planetary.stage: ring and carrier are held"),
+    "sun and ring held": (["planetary.stage.sun.fixed=true"], BASE.replace('shaft = "input"\nteeth = 28',
+                                                                           'teeth = 28'),
+                          "planetary.stage: sun and ring are held"),
     "helical set": (['planetary.stage.helix_angle="15 deg"'], BASE, "helical planetary sets are not supported"),
     "no member held": (["planetary.stage.ring.fixed=false", 'planetary.stage.ring.shaft="input"'], BASE,
                        "planetary.stage: no member is held"),

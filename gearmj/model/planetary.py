@@ -1,19 +1,19 @@
 """A planetary set as a part of a gear train: its checks, kinematics, static torques and resolved form.
 
-In the train a set is an edge between the shaft of its sun and the shaft of its second member (the one that is
-neither the sun nor held); the third member is held by the housing. Kinematics (Willis, z_s (w_s - w_c) =
--z_r (w_r - w_c)):
+In the train a set is an edge between the shafts of its two turning members; the third member is held by the
+housing. Kinematics (Willis, z_s (w_s - w_c) = -z_r (w_r - w_c)), each as (forward input -> forward output):
 
-* ring held: w_c = w_s z_s / (z_s + z_r), same sense as the sun;
-* carrier held (a star set): w_r = -w_s z_s / z_r, the opposite sense.
+* ring held (sun -> carrier): w_c = w_s z_s / (z_s + z_r), same sense as the sun;
+* carrier held, a star set (sun -> ring): w_r = -w_s z_s / z_r, the opposite sense;
+* sun held (carrier -> ring): w_r = w_c (1 + z_s / z_r), same sense as the carrier.
 
-Either end may be the drive side. Driven at the sun (a reducer) the power flows sun -> planets -> ring in the
-carrier frame; driven at the carrier (ring held) or the ring (carrier held), the sun is the output (a step-up
-set, e.g. a wind-turbine stage): the same set running backwards (:mod:`gearmj.planetary.model`, ``direction =
--1``), with the same static loads on the same flanks. Static torques (frictionless, Willis): T_s : T_r : T_c =
-1 : z_r / z_s : -(1 + z_r / z_s); the train's power balance gives the sun's from the load behind the set (sun
-out) or the output's over the speed ratio (sun in). A held sun and a differential (no member held) are refused
-with a sentence naming the part. :func:`planetary_part` builds the phase-A description
+Either end may be the drive side. Driven at the forward input the power flows sun -> planets -> ring in the
+carrier frame; driven at the forward output (the carrier driving the sun with the ring held: the step-up stage of
+a wind turbine; the ring driving the sun or the carrier) the set is the same set running backwards
+(:mod:`gearmj.planetary.model`, ``direction = -1``), with the same static loads on the same flanks. Static torques
+(frictionless, Willis): T_s : T_r : T_c = 1 : z_r / z_s : -(1 + z_r / z_s); the train's power balance gives the
+torque of the member on the load side, and :data:`SUN_SHARE` the sun's. A differential (no member held) and two
+held members are refused with a sentence naming the part. :func:`planetary_part` builds the phase-A description
 (:class:`gearmj.planetary.model.PlanetarySet`) of a set at its operating point in the train and runs the phase-A
 geometry checks (assembly, centre distances, interference, neighbours), their errors named by the part.
 """
@@ -29,8 +29,12 @@ from gearmj.errors import ModelError
 from gearmj.model.planetary_schema import MEMBERS, PlanetaryInput
 from gearmj.model.schema import Gear, Support
 
-#: members that may be held, and the second member (on a shaft, besides the sun) of each
-OTHER_OF = {"ring": "carrier", "carrier": "ring"}
+#: members that may be held, and the (input, output) members of each when the power flows sun -> ring in the
+#: carrier frame (direction +1)
+FORWARD = {"ring": ("sun", "carrier"), "carrier": ("sun", "ring"), "sun": ("carrier", "ring")}
+#: |T_s / T_m| of each member (Willis, T_s : T_r : T_c = 1 : z_r / z_s : -(1 + z_r / z_s)) as a function of z_s, z_r
+SUN_SHARE = {"sun": lambda z_s, z_r: Fraction(1), "ring": lambda z_s, z_r: Fraction(z_s, z_r),
+             "carrier": lambda z_s, z_r: Fraction(z_s, z_s + z_r)}
 
 
 @dataclass(frozen=True)
@@ -54,7 +58,7 @@ class PlanetaryPart:
     pset: object                    # gearmj.planetary.model.PlanetarySet (sun torque and speed, held member)
     geometry: object                # gearmj.planetary.geometry.PlanetaryGeometry (checked)
     members: dict[str, MemberPart]
-    output: str                     # "carrier" | "ring" (driven at the sun) | "sun" (driven at the other member)
+    output: str                     # the member on the load side (FORWARD's output, or its input running backwards)
     sense: float                    # +1: the sun's static torque is about world +z (counter-clockwise)
     position: tuple[float, float]   # the set's axis in the world xy plane, m
     axial: float                    # world z of the mid-face, m
@@ -77,17 +81,17 @@ class PlanetaryPart:
 
     @property
     def input(self) -> str:
-        """The driven member: the sun, or the carrier (ring held) / the ring (carrier held)."""
-        return OTHER_OF[self.fixed] if self.output == "sun" else "sun"
+        """The driven member (on the drive side)."""
+        return next(m for m in FORWARD[self.fixed] if m != self.output)
 
     @property
-    def sun_shaft(self) -> str:
+    def sun_shaft(self) -> str | None:
         return self.members["sun"].shaft
 
     @property
-    def other_shaft(self) -> str:
-        """The shaft of the member that is neither the sun nor held."""
-        return self.members[OTHER_OF[self.fixed]].shaft
+    def forward_shafts(self) -> tuple[str, str]:
+        """The shafts of FORWARD's (input, output) members."""
+        return tuple(self.members[m].shaft for m in FORWARD[self.fixed])
 
     @property
     def output_shaft(self) -> str:
@@ -106,20 +110,17 @@ class PlanetaryPart:
 
 
 def held_member(name: str, set_input: PlanetaryInput) -> str:
-    """The held member of set ``name`` (checked: exactly one of ring and carrier, the others on shafts)."""
+    """The held member of set ``name`` (checked: exactly one member held, the others on shafts)."""
     prefix = f"planetary.{name}"
     held = [m for m in MEMBERS if getattr(set_input, m).fixed]
     for m in MEMBERS:
         member = getattr(set_input, m)
         if member.fixed and member.shaft is not None:
             raise ModelError(f"{prefix}.{m}: give either shaft = {member.shaft!r} or fixed = true, not both.")
-    if "sun" in held:
-        raise ModelError(f"{prefix}.sun.fixed = true: a held sun is not supported (sets with the ring or the "
-                         "carrier held are); hold the ring or the carrier.")
     if len(held) != 1:
-        raise ModelError(f"{prefix}: {'no member is' if not held else 'both ring and carrier are'} held; hold exactly "
-                         "one of ring and carrier (fixed = true) and connect the other to a shaft (a differential "
-                         "with two inputs is not supported).")
+        raise ModelError(f"{prefix}: {'no member is' if not held else ' and '.join(held) + ' are'} held; hold exactly "
+                         "one of sun, ring and carrier (fixed = true) and connect the others to shafts (a "
+                         "differential with two inputs is not supported).")
     for m in MEMBERS:
         if m not in held and getattr(set_input, m).shaft is None:
             raise ModelError(f"{prefix}.{m}.shaft is missing: the {m} must turn with a shaft of the train (or be the "
@@ -180,16 +181,18 @@ def check_planetary(name: str, set_input: PlanetaryInput, shafts: dict) -> None:
 
 
 def speed_ratio(sun_teeth: int, ring_teeth: int, fixed: str) -> Fraction:
-    """Output speed over sun speed, signed about the same axis (module docstring), exactly."""
+    """FORWARD's output speed over its input speed, signed about the same axis (module docstring), exactly."""
     if fixed == "ring":
         return Fraction(sun_teeth, sun_teeth + ring_teeth)
+    if fixed == "sun":
+        return 1 + Fraction(sun_teeth, ring_teeth)
     return -Fraction(sun_teeth, ring_teeth)
 
 
 def mesh_frequency_ratio(sun_teeth: int, ring_teeth: int, fixed: str) -> Fraction:
-    """The set's mesh frequency (carrier frame) over the sun's speed in revolutions per second, exactly:
-    z_s (w_s - w_c) / w_s."""
-    return sun_teeth * (1 - (speed_ratio(sun_teeth, ring_teeth, fixed) if fixed == "ring" else 0))
+    """The set's mesh frequency (carrier frame) over FORWARD's input speed in revolutions per second, exactly:
+    z_s |w_s - w_c| / |w_in| (z_s z_r / (z_s + z_r) with the ring held, z_s otherwise)."""
+    return sun_teeth * (1 - speed_ratio(sun_teeth, ring_teeth, fixed) if fixed == "ring" else 1)
 
 
 def _module(set_input: PlanetaryInput) -> float:
@@ -199,8 +202,9 @@ def _module(set_input: PlanetaryInput) -> float:
 def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_speed: float, sense: float,
                    position: tuple[float, float], oil_temperature: float, direction: int = 1) -> PlanetaryPart:
     """The resolved set ``name`` with the static torque ``sun_torque`` (N m) on its sun about ``sense`` (world z),
-    the sun turning at ``sun_speed`` (rad/s > 0) along it (``direction`` +1, driven at the sun) or against it (-1,
-    driven at the other member), on the axis ``position``; phase-A checks with the part named in the errors."""
+    the sun turning relative to the carrier at ``sun_speed`` (rad/s > 0) along it (``direction`` +1, driven at
+    FORWARD's input) or against it (-1, driven at its output), on the axis ``position``; phase-A checks with the
+    part named in the errors."""
     from gearmj.planetary.geometry import planetary_geometry
     from gearmj.planetary.meshes import check_method
     from gearmj.planetary.model import Carrier, PlanetaryOperating, PlanetarySet, RingGear, kinematics
@@ -261,7 +265,7 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
         geom.ring_mesh.gear.root_radius + 6 * module
     count = set_input.planets
     errors = tuple(zip(planet.radial_pin_errors or (0.0,) * count, planet.tangential_pin_errors or (0.0,) * count))
-    output = OTHER_OF[fixed] if direction > 0 else "sun"
+    output = FORWARD[fixed][1 if direction > 0 else 0]
     return PlanetaryPart(name, pset, geom, members, output, sense, position, set_input.position,
                          set_input.angle, rim, errors)
 

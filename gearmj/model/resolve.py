@@ -24,7 +24,7 @@ from gearmj.geometry.spur import spur_geometry
 from gearmj.model import limits
 from gearmj.model.blank import with_blank_gears
 from gearmj.model.layout import check_collisions, gear_offset, roll_offset, tooth_angles
-from gearmj.model.planetary import check_planetary, planetary_part, speed_ratio
+from gearmj.model.planetary import FORWARD, SUN_SHARE, check_planetary, held_member, planetary_part, speed_ratio
 from gearmj.model.train import (BearingPart, CouplingPart, DrivePart, GearTrain, LoadPart, MeshPart, ShaftPart,
                                 mesh_frame, mesh_pair)
 from gearmj.model.train_schema import TrainFile
@@ -70,14 +70,17 @@ def resolve_train(file: TrainFile) -> GearTrain:
         meshes[name] = part
     meshes = {name: meshes[name] for name in file.mesh}  # file order: the first mesh is the reference
     sets = {}
-    for name, given in file.planetary.items():  # the sun on the load side: the set runs backwards
-        direction = -1 if parent[given.sun.shaft] == ("planetary", name) else 1
-        sets[name] = planetary_part(name, given, torques[f"planetary.{name}"], abs(omega[given.sun.shaft]),
-                                    direction * (1.0 if omega[given.sun.shaft] > 0 else -1.0),
-                                    tuple(float(v) for v in positions[given.sun.shaft]),
-                                    file.operating.oil_temperature, direction)
+    for name, given in file.planetary.items():  # FORWARD's input on the load side: the set runs backwards
+        first, _ = _ends(name, given)
+        direction = -1 if parent[first] == ("planetary", name) else 1
+        # the sense of the sun's static torque: FORWARD's input turns along it (the sun) or against it (the carrier)
+        along = 1.0 if held_member(name, given) != "sun" else -1.0
+        sets[name] = planetary_part(name, given, torques[f"planetary.{name}"], abs(omega[first]),
+                                    along * direction * (1.0 if omega[first] > 0 else -1.0),
+                                    tuple(float(v) for v in positions[first]), file.operating.oil_temperature,
+                                    direction)
     _check_geometry(file, shaft_of, geoms, positions, meshes, sets)
-    turning = [name for name, part in sets.items() if part.fixed == "ring"]
+    turning = [name for name, part in sets.items() if part.fixed != "carrier"]
     if turning and (file.drive.type == "speed" or any(load.torque_per_speed > 0 for load in file.load.values())):
         raise ModelError(f"planetary.{turning[0]}: a speed drive or a speed-dependent load with a turning carrier is "
                          "not supported (the set's frame turns at the nominal carrier speed, which the lumped model "
@@ -97,9 +100,9 @@ def resolve_train(file: TrainFile) -> GearTrain:
                      drive, loads, file.solver, file.damping, file.source, planetary=sets)
 
 
-def _output(given):
-    """The table of a set's second member (neither the sun nor held: the output when driven at the sun)."""
-    return given.carrier if given.ring.fixed else given.ring
+def _ends(name: str, given) -> tuple[str, str]:
+    """The shafts of a set's FORWARD (input, output) members (:mod:`gearmj.model.planetary`)."""
+    return tuple(getattr(given, m).shaft for m in FORWARD[held_member(name, given)])
 
 
 def _edge_ratio(kind: str, name: str, geoms: dict, sets: dict) -> float:
@@ -109,7 +112,7 @@ def _edge_ratio(kind: str, name: str, geoms: dict, sets: dict) -> float:
         return 1.0
     if kind == "planetary":
         given = sets[name]
-        return float(speed_ratio(given.sun.teeth, given.ring.teeth, "ring" if given.ring.fixed else "carrier"))
+        return float(speed_ratio(given.sun.teeth, given.ring.teeth, held_member(name, given)))
     return -geoms[name].pinion.base_radius / geoms[name].gear.base_radius
 
 
@@ -213,7 +216,7 @@ def _tree(file: TrainFile, shaft_of: dict) -> tuple[list[str], dict, list]:
     that close a loop."""
     edges = [("mesh", m, shaft_of[mesh.pinion], shaft_of[mesh.gear]) for m, mesh in file.mesh.items()]
     edges += [("coupling", c, *coupling.shafts) for c, coupling in file.coupling.items()]
-    edges += [("planetary", p, given.sun.shaft, _output(given).shaft) for p, given in file.planetary.items()]
+    edges += [("planetary", p, *_ends(p, given)) for p, given in file.planetary.items()]
     order, parent, used, loops = [file.drive.shaft], {file.drive.shaft: None}, set(), []
     queue = deque(order)
     while queue:
@@ -260,8 +263,8 @@ def _speeds(file, shaft_of, geoms, order, parent) -> dict[str, float]:
         if kind == "planetary":  # driven at the sun, or at the other member (the sun then the output)
             given = file.planetary[name]
             ratio = _edge_ratio(kind, name, geoms, file.planetary)
-            omega[shaft] = omega[_output(given).shaft] / ratio if given.sun.shaft == shaft else \
-                omega[given.sun.shaft] * ratio
+            first, second = _ends(name, given)
+            omega[shaft] = omega[second] / ratio if first == shaft else omega[first] * ratio
             continue
         mesh, geom = file.mesh[name], geoms[name]
         if shaft_of[mesh.pinion] == shaft:
@@ -291,9 +294,9 @@ def _static_torques(file, shaft_of, geoms, order, parent) -> dict[str, float]:
             elif kind == "mesh" and shaft_of[file.mesh[name].pinion] == shaft:
                 ratio = geoms[name].pinion.base_radius / geoms[name].gear.base_radius
                 a, b = a + ratio * demand[child][0], b + ratio * demand[child][1]
-            elif kind == "planetary" and shaft in (file.planetary[name].sun.shaft, _output(file.planetary[name]).shaft):
-                ratio = abs(_edge_ratio(kind, name, geoms, file.planetary))  # power balance T_s w_s = T_out w_out
-                ratio = ratio if file.planetary[name].sun.shaft == shaft else 1 / ratio
+            elif kind == "planetary" and shaft in _ends(name, file.planetary[name]):
+                ratio = abs(_edge_ratio(kind, name, geoms, file.planetary))  # power balance T_in w_in = T_out w_out
+                ratio = ratio if _ends(name, file.planetary[name])[0] == shaft else 1 / ratio
                 a, b = a + ratio * demand[child][0], b + ratio * demand[child][1]
         demand[shaft] = (a, b)
     a, b = demand[file.drive.shaft]
@@ -312,11 +315,13 @@ def _static_torques(file, shaft_of, geoms, order, parent) -> dict[str, float]:
     torques |= {f"load.{n}": (value if load.torque is None else load.torque) for n, load in file.load.items()}
     for shaft in order[1:]:
         kind, name = parent[shaft]
-        if kind in ("mesh", "planetary"):  # a mesh's pinion torque; a set's sun torque
-            ratio = abs(_edge_ratio(kind, name, geoms, file.planetary))
-            sun_out = kind == "planetary" and file.planetary[name].sun.shaft == shaft
-            torques[name if kind == "mesh" else f"planetary.{name}"] = (1.0 if sun_out else ratio) * (
-                demand[shaft][0] + demand[shaft][1] * value)
+        demanded = demand[shaft][0] + demand[shaft][1] * value
+        if kind == "mesh":  # its pinion torque
+            torques[name] = abs(_edge_ratio(kind, name, geoms, file.planetary)) * demanded
+        elif kind == "planetary":  # the sun's: Willis' share of the torque of the member on the load side
+            given = file.planetary[name]
+            member = next(m for m in FORWARD[held_member(name, given)] if getattr(given, m).shaft == shaft)
+            torques[f"planetary.{name}"] = float(SUN_SHARE[member](given.sun.teeth, given.ring.teeth)) * demanded
     return torques
 
 
@@ -330,7 +335,8 @@ def _positions(file, shaft_of, geoms, order, parent, omega) -> dict[str, np.ndar
             continue
         if kind == "planetary":  # coaxial: the sun's shaft and the other member's
             given = file.planetary[name]
-            positions[shaft] = positions[_output(given).shaft if given.sun.shaft == shaft else given.sun.shaft]
+            first, second = _ends(name, given)
+            positions[shaft] = positions[second if first == shaft else first]
             continue
         mesh = file.mesh[name]
         pinion_shaft = shaft_of[mesh.pinion]
@@ -364,7 +370,8 @@ def _check_geometry(file, shaft_of, geoms, positions, meshes, sets) -> None:
                            file.gear[gear].face_width, circles.tip_radius)
     for name, part in sets.items():  # the set's envelope: its ring rim, on the sun's axis
         width = max(part.pset.sun.face_width, part.pset.ring.face_width, part.pset.planet.face_width)
-        gears[f"planetary set {name}"] = (part.sun_shaft, positions[part.sun_shaft], part.axial, width, part.rim_radius)
+        shaft = part.forward_shafts[0]
+        gears[f"planetary set {name}"] = (shaft, positions[shaft], part.axial, width, part.rim_radius)
     check_collisions(gears, {frozenset((m.pinion, m.gear)) for m in meshes.values()})
 
 

@@ -3,13 +3,14 @@
 A set is a sun, N identical planets on a carrier and a ring. The sun and the planets are ordinary
 :class:`gearmj.model.schema.Gear` objects (their ``support`` is, for the sun, its bearing to the housing
 and, for a planet, its bearing on the carrier pin: ``bearing_stiffness_x`` radial, ``_y`` tangential);
-the ring is a :class:`RingGear`. Either the ring or the carrier is held by a torsional spring
-(``PlanetaryOperating.fixed``). With ``direction = +1`` the sun is the input (it drives in the carrier frame)
-and the remaining member the output, whose free rotation is the set's rigid-body motion. With
-``direction = -1`` the same set runs backwards: every speed is reversed and every static torque kept, so the
-remaining member (the carrier with the ring held, the ring with the carrier held) drives and the sun is the
-output (a step-up set); in the carrier frame the ring then drives the planets, which drive the sun, on the
-same flanks, and every contact point runs its path of contact the other way.
+the ring is a :class:`RingGear`. One member is held by a torsional spring (``PlanetaryOperating.fixed``). With
+``direction = +1`` the power flows sun -> planets -> ring in the carrier frame: with the ring or the carrier
+held the sun is the input and the remaining member the output, whose free rotation is the set's rigid-body
+motion; with the sun held the carrier is the input and the ring the output. With ``direction = -1`` the same
+set runs backwards: every speed is reversed and every static torque kept, so input and output swap (the
+carrier drives the sun with the ring held, a step-up set; the ring drives the sun with the carrier held; the
+ring drives the carrier with the sun held); in the carrier frame the ring then drives the planets, which drive
+the sun, on the same flanks, and every contact point runs its path of contact the other way.
 
 ``sun_pair`` and ``ring_pair`` give each mesh as a :class:`GearPair` at its carrier-frame operating
 point (sun-planet: pinion = sun; ring-planet: pinion = planet, gear = the ring), the form the stiffness,
@@ -26,7 +27,7 @@ from gearmj.errors import ModelError
 from gearmj.model.schema import (DampingSettings, FrictionSettings, Gear, GearPair, Lubricant, Material,
                                  OperatingPoint, PairGeometryInput, StiffnessSettings, Support, TipRelief)
 
-FIXED_MEMBERS = ("ring", "carrier")
+FIXED_MEMBERS = ("ring", "carrier", "sun")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,7 +60,8 @@ class Carrier:
 
 @dataclass(frozen=True, kw_only=True)
 class PlanetaryOperating:
-    """Sun torque and speed magnitudes; the member held (``fixed``) by ``fixed_stiffness`` (N m/rad).
+    """Sun torque and speed magnitudes (with the sun held: its reaction and its speed relative to the carrier,
+    |w_s - w_c| = |w_c|); the member held (``fixed``) by ``fixed_stiffness`` (N m/rad).
 
     ``direction`` +1: the sun drives (its torque along its speed); -1: the set runs backwards (module doc), the sun
     turning at ``-sun_speed`` in the sense of its static torque ``sun_torque`` (then a load on the sun)."""
@@ -120,8 +122,8 @@ def kinematics(pset: PlanetarySet) -> Kinematics:
     -z_r (w_r - w_c))."""
     op = pset.operating
     if op.fixed not in FIXED_MEMBERS:
-        raise ModelError(f"operating.fixed = {op.fixed!r}: phase A holds the ring or the carrier "
-                         f"(allowed: {', '.join(FIXED_MEMBERS)}); a held sun is not supported yet.")
+        raise ModelError(f"operating.fixed = {op.fixed!r} is not a member of the set "
+                         f"(allowed: {', '.join(FIXED_MEMBERS)}).")
     if not op.sun_speed > 0:
         raise ModelError(f"operating.sun_speed = {op.sun_speed:.6g} rad/s must be positive (the sun drives).")
     if not op.sun_torque > 0:
@@ -131,6 +133,8 @@ def kinematics(pset: PlanetarySet) -> Kinematics:
                          "backwards, the sun is the output).")
     z_s, z_r = pset.sun.teeth, pset.ring.teeth
     sun = op.direction * op.sun_speed
+    if op.fixed == "sun":  # the carrier turns against the sun's static torque: w_s - w_c = +sun
+        return Kinematics(0.0, -sun, -sun * (1 + z_s / z_r))
     if op.fixed == "ring":
         return Kinematics(sun, sun * z_s / (z_s + z_r), 0.0)
     return Kinematics(sun, 0.0, -sun * z_s / z_r)

@@ -39,12 +39,12 @@ def lumped_parameters(pset: PlanetarySet, cycles: PlanetaryMeshes | None = None,
     the cycle mean of the tables of ``cycles``, or 0 without them: then ``geometry`` gives the radii and angles)."""
     geom = cycles.geometry if cycles is not None else geometry
     zeta = pset.damping.bearing_ratio
-    fixed = {"ring": 0.0, "carrier": 0.0}
+    fixed = {"sun": 0.0, "ring": 0.0, "carrier": 0.0}
     radii = {"sun": geom.sun_mesh.pinion.base_radius, "ring": geom.ring_mesh.gear.base_radius,
              "carrier": geom.center_distance}
     fixed[pset.operating.fixed] = pset.operating.fixed_stiffness / radii[pset.operating.fixed] ** 2
     members = {}
-    for name, body, torsion in (("sun", pset.sun, 0.0), ("ring", pset.ring, fixed["ring"]),
+    for name, body, torsion in (("sun", pset.sun, fixed["sun"]), ("ring", pset.ring, fixed["ring"]),
                                 ("carrier", pset.carrier, fixed["carrier"])):
         k, _ = _bearing(body.support, name)
         rotational = body.polar_inertia / radii[name] ** 2

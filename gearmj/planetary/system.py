@@ -130,9 +130,11 @@ def output_rows(params: LumpedPlanetary, reduced: Reduction) -> dict:
 
 
 def assemble_planetary(params: LumpedPlanetary, cycles: PlanetaryMeshes, sun_torque: float, period: float,
-                       samples: int, keep_last: str = "carrier_u", direction: int = 1) -> PlanetaryLTV:
+                       samples: int, keep_last: str = "carrier_u", direction: int = 1,
+                       held: str = "ring") -> PlanetaryLTV:
     """The periodic system of ``params`` with the phased mesh ``cycles`` over ``period`` (s) on ``samples`` points
-    (``direction`` -1: the meshes run their cycles backwards)."""
+    (``direction`` -1: the meshes run their cycles backwards). ``sun_torque`` acts on the sun, or with the sun
+    ``held`` its Willis counterpart -(1 + r_br / r_bs) T_s on the carrier (the hold reacts T_s)."""
     sun_lags, ring_lags = mesh_lags(cycles.geometry)
     meshes = []
     for n in range(params.planets):
@@ -142,7 +144,11 @@ def assemble_planetary(params: LumpedPlanetary, cycles: PlanetaryMeshes, sun_tor
     meshes = tuple(meshes)
     mass, damping, stiffness, force = time_invariant_parts(params)
     force = force.copy()
-    force[central_index("sun") + 2] += sun_torque / params.sun.radius
+    if held == "sun":
+        force[central_index("carrier") + 2] -= sun_torque * (1 + params.ring.radius / params.sun.radius) / \
+            params.carrier.radius
+    else:
+        force[central_index("sun") + 2] += sun_torque / params.sun.radius
     k_mesh, c_mesh = mesh_matrices(meshes, samples, params.size)
     reduced = reduction(params, mass, bearing_matrices(params)[0] + mean_mesh_stiffness(params), keep_last)
     system = PeriodicSystem(reduced.reduce(mass), reduced.reduce(damping + c_mesh), reduced.reduce(stiffness + k_mesh),
@@ -160,4 +166,5 @@ def planetary_system(pset: PlanetarySet, cycles: PlanetaryMeshes | None = None,
     period = cycles.geometry.base_pitch / (params.sun.radius * abs(rel["sun"]))
     keep = "carrier_u" if pset.operating.fixed == "ring" else "ring_u"
     return assemble_planetary(params, cycles, pset.operating.sun_torque, period,
-                              samples or pset.stiffness.positions, keep, pset.operating.direction)
+                              samples or pset.stiffness.positions, keep, pset.operating.direction,
+                              pset.operating.fixed)

@@ -29,7 +29,7 @@ def shaft_speed_ratios(train: GearTrain) -> dict[str, Fraction]:
     links = [(train.shaft_of(m.pinion).name, train.shaft_of(m.gear).name,
               Fraction(m.pair.pinion.teeth, m.pair.gear.teeth)) for m in train.meshes.values()]
     links += [(*c.shafts, Fraction(1)) for c in train.couplings.values()]
-    links += [(p.sun_shaft, p.other_shaft, abs(speed_ratio(p.pset.sun.teeth, p.pset.ring.teeth, p.fixed)))
+    links += [(*p.forward_shafts, abs(speed_ratio(p.pset.sun.teeth, p.pset.ring.teeth, p.fixed)))
               for p in train.planetary.values()]
     while len(ratios) < len(train.shafts):
         for a, b, ratio in links:
@@ -47,7 +47,7 @@ def mesh_frequencies(train: GearTrain) -> list[tuple[str, Fraction]]:
     result = [(name, m.pair.pinion.teeth * ratios[train.shaft_of(m.pinion).name]) for name, m in train.meshes.items()]
     for name, part in train.planetary.items():
         pset = part.pset
-        frequency = mesh_frequency_ratio(pset.sun.teeth, pset.ring.teeth, part.fixed) * ratios[part.sun_shaft]
+        frequency = mesh_frequency_ratio(pset.sun.teeth, pset.ring.teeth, part.fixed) * ratios[part.forward_shafts[0]]
         result += [(f"{name}_{central}_planet{n + 1}", frequency) for n in range(part.planets)
                    for central in ("sun", "ring")]
     return result
