@@ -231,13 +231,14 @@ def planetary_payload(part, cycles: int) -> dict:
     sun_lags, ring_lags = mesh_lags(geom)
     members = part.members
     rpm = 30 / math.pi
+    along = math.copysign(rpm, members[part.input].speed)  # speeds signed along the input member's rotation
     return {
         "name": part.name, "planets": part.planets, "sun_teeth": pset.sun.teeth, "planet_teeth": pset.planet.teeth,
         "ring_teeth": pset.ring.teeth, "planet_angles_rad": list(geom.planet_angles), "fixed": part.fixed,
         "output": part.output, "sun_shaft": part.sun_shaft, "output_shaft": part.output_shaft,
         "ratio": members[part.input].speed / members[part.output].speed,
-        "sun_speed_rpm": members["sun"].speed * rpm, "carrier_speed_rpm": members["carrier"].speed * rpm,
-        "ring_speed_rpm": members["ring"].speed * rpm,
+        "sun_speed_rpm": members["sun"].speed * along, "carrier_speed_rpm": members["carrier"].speed * along,
+        "ring_speed_rpm": members["ring"].speed * along,
         "sun_torque_n_m": pset.operating.sun_torque, "mesh_frequency_hz": 1.0 / part.mesh_period,
         "mesh_period_s": part.mesh_period, "cycles_per_period": cycles, "center_distance_m": geom.center_distance,
         "sun_mesh": {"contact_ratio": geom.sun_mesh.contact_ratio, "base_pitch_m": geom.base_pitch,

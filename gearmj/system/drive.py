@@ -263,9 +263,12 @@ def tracked_orders(system: TrainSystem, drive: int, mesh_orders: int) -> list[Tr
         if label in seen:
             continue
         seen.add(label)
-        ratio = system.coordinates[mesh.pinion_hinge].speed / speed
+        hinge = mesh.pinion_hinge
+        if mesh.name in owner and system.coordinates[hinge].speed == 0.0:  # a held sun: tracked on the drive
+            hinge = drive
+        ratio = system.coordinates[hinge].speed / speed
         first = mesh.pair.pinion.teeth if mesh.name not in owner else 2.0 * math.pi / (mesh.period * speed) / ratio
-        tracks += [Track(f"{label} mesh order {j}".lstrip(), mesh.pinion_hinge, j * first, j * first * ratio)
+        tracks += [Track(f"{label} mesh order {j}".lstrip(), hinge, j * first, j * first * ratio)
                    for j in range(1, mesh_orders + 1)]
     for shaft in system.shafts:
         hinge = names[shaft.stations[0].coordinate]
