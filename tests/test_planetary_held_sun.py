@@ -135,19 +135,20 @@ def test_train_path_reproduces_the_standalone_set_with_the_sun_held(driven, tmp_
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("driven", ["sun", "other"])
-def test_mujoco_converges_to_the_lumped_linearisation_with_the_sun_held(driven, tmp_path):
-    """Consistency (as for the ring-held set, test_planetary_engines): the sun held, the carrier turning, frictionless.
-    MuJoCo's exact multibody dynamics differ from Lin & Parker's linearisation by terms of the deflections over the
-    carrier radius and of m_p Omega_c^2 / k, so the difference falls with load and speed: measured 2.4e-4 (carrier
-    in) and 5.7e-4 (ring in) at 200 N m and 1000 rpm, 1.8e-5 at 2 N m and 100 rpm."""
+@pytest.mark.parametrize(("held", "driven"), [("sun", "sun"), ("sun", "other"), ("ring", "other")])
+def test_mujoco_converges_to_the_lumped_linearisation_with_a_turning_carrier(held, driven, tmp_path):
+    """Consistency (as for the sun-driven ring-held set, test_planetary_engines): the sun held (carrier or ring in),
+    or the ring held with the carrier in, frictionless. MuJoCo's exact multibody dynamics differ from Lin & Parker's
+    linearisation by terms of the deflections over the carrier radius and of m_p Omega_c^2 / k, so the difference
+    falls with load and speed: measured 2.4e-4 / 5.7e-4 / 1.5e-4 at 200 N m and 1000 rpm, 1.8e-5 / 1.8e-5 / 1.6e-6
+    at 2 N m and 100 rpm."""
     from gearmj.model.loader import load_train
     from gearmj.studies.compare import compare
 
     from planetary_fixtures import lin_parker_train
 
     def difference(torque: float, rpm: float, steps: int) -> float:
-        train = load_train(lin_parker_train(tmp_path, 3, teeth=(29, 25, 79), held="sun", torque=torque, speed=rpm,
+        train = load_train(lin_parker_train(tmp_path, 3, teeth=(29, 25, 79), held=held, torque=torque, speed=rpm,
                                             single_pair=3e8, driven=driven, steps=steps))
         return compare(train, orders=5).max_relative_difference
 

@@ -142,9 +142,9 @@ def test_sun_torque_balance_over_the_steady_state(held, tmp_path):
 
 
 def test_mujoco_matches_lumped_on_a_ring_driven_star_set(tmp_path):
-    """Consistency: carrier held rigidly, ring driven at 1100 rpm (the sun at 3000), sun out, Coulomb 0.1: a linear set in both
-    engines (no turning frame), every output at orders 1-5 agrees to 1e-8 (measured 2e-10); 2000 N m on the ring
-    keeps every tooth pair in contact."""
+    """Consistency: carrier held rigidly, ring driven at 1100 rpm (the sun at 3000), sun out, Coulomb 0.1: a linear
+    set in both engines (no turning frame), every output at orders 1-5 agrees to 1e-8 (measured 8.5e-11); 2000 N m
+    on the ring keeps every tooth pair in contact."""
     from gearmj.studies.compare import compare
 
     train = load_train(lin_parker_train(tmp_path, 3, teeth=(29, 25, 79), held="carrier", hold=None, mu=0.1,

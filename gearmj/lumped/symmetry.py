@@ -2,8 +2,9 @@
 
 With N identical, equally spaced planets the set is invariant under a turn of 2 pi / N combined with a time shift:
 planet n + 1 runs the meshes of planet n one lag gamma_2 T later (gamma_2 = frac(z_s / N), Parker & Lin 2004), so
-the periodic response obeys x(t + gamma_2 T) = S x(t) (S^-1 for a set running backwards), with S moving every planet's coordinates on to the next
-planet and turning the central members' translations by 2 pi / N in the carrier frame (the hinges stay).
+the periodic response obeys x(t + gamma_2 T) = S x(t) (S^-1 for a set running backwards), with S moving every
+planet's coordinates on to the next planet and turning the central members' translations by 2 pi / N in the carrier
+frame (the hinges stay).
 
 * Sequential phasing (z_s mod N = k != 0): with j k = 1 (mod N), x(t + T/N) = S^j x(t). Shooting over T/N with the
   boundary condition w(T/N) = S_r^j w(0) costs 1/N of the full period; the rest of the orbit is S^j applied block

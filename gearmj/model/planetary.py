@@ -76,7 +76,7 @@ class PlanetaryPart:
 
     @property
     def direction(self) -> int:
-        """+1: driven at the sun; -1: driven at the other member, the set running backwards (module doc)."""
+        """+1: driven at FORWARD's input; -1: driven at its output, the set running backwards (module doc)."""
         return self.pset.operating.direction
 
     @property

@@ -260,7 +260,7 @@ def _speeds(file, shaft_of, geoms, order, parent) -> dict[str, float]:
             other = next(s for s in file.coupling[name].shafts if s != shaft)
             omega[shaft] = omega[other]
             continue
-        if kind == "planetary":  # driven at the sun, or at the other member (the sun then the output)
+        if kind == "planetary":  # driven at FORWARD's input, or at its output (the set running backwards)
             given = file.planetary[name]
             ratio = _edge_ratio(kind, name, geoms, file.planetary)
             first, second = _ends(name, given)

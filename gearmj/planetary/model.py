@@ -63,8 +63,8 @@ class PlanetaryOperating:
     """Sun torque and speed magnitudes (with the sun held: its reaction and its speed relative to the carrier,
     |w_s - w_c| = |w_c|); the member held (``fixed``) by ``fixed_stiffness`` (N m/rad).
 
-    ``direction`` +1: the sun drives (its torque along its speed); -1: the set runs backwards (module doc), the sun
-    turning at ``-sun_speed`` in the sense of its static torque ``sun_torque`` (then a load on the sun)."""
+    ``direction`` +1: the power flows sun -> ring in the carrier frame; -1: the set runs backwards (module doc), the
+    sun turning at ``-sun_speed`` in the sense of its static torque ``sun_torque``."""
 
     sun_torque: float
     sun_speed: float
@@ -125,12 +125,14 @@ def kinematics(pset: PlanetarySet) -> Kinematics:
         raise ModelError(f"operating.fixed = {op.fixed!r} is not a member of the set "
                          f"(allowed: {', '.join(FIXED_MEMBERS)}).")
     if not op.sun_speed > 0:
-        raise ModelError(f"operating.sun_speed = {op.sun_speed:.6g} rad/s must be positive (the sun drives).")
+        raise ModelError(f"operating.sun_speed = {op.sun_speed:.6g} rad/s must be positive (a magnitude; "
+                         "direction gives the sense).")
     if not op.sun_torque > 0:
-        raise ModelError(f"operating.sun_torque = {op.sun_torque:.6g} N m must be positive (the sun drives).")
+        raise ModelError(f"operating.sun_torque = {op.sun_torque:.6g} N m must be positive (a magnitude along Lin & "
+                         "Parker's sense).")
     if op.direction not in (1, -1):
-        raise ModelError(f"operating.direction = {op.direction!r} must be +1 (the sun drives) or -1 (the set runs "
-                         "backwards, the sun is the output).")
+        raise ModelError(f"operating.direction = {op.direction!r} must be +1 (power sun -> ring in the carrier "
+                         "frame) or -1 (the set runs backwards).")
     z_s, z_r = pset.sun.teeth, pset.ring.teeth
     sun = op.direction * op.sun_speed
     if op.fixed == "sun":  # the carrier turns against the sun's static torque: w_s - w_c = +sun

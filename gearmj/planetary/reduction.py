@@ -101,7 +101,7 @@ def reduction(params: LumpedPlanetary, mass: np.ndarray, stiffness: np.ndarray, 
         return Reduction(basis, basis.T, None, tuple(free_names))
     if null.shape[1] > 1:
         raise ModelError(f"the set has {null.shape[1]} free rigid-body motions; hold one member in rotation "
-                         "(fixed ring or carrier) and support every member that can translate freely.")
+                         "(a fixed sun, ring or carrier) and support every member that can translate freely.")
     rigid = basis @ null[:, 0]
     rotations = [i for i, name in enumerate(free_names) if name.endswith("_u")]
     weights = np.abs(null[rotations, 0])
