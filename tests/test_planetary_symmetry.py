@@ -1,6 +1,7 @@
 """Shooting with the cyclic symmetry of an equally spaced set against shooting over the whole period (a second
 method for the same periodic solution: equal to round-off), for sequential phasing (29/25/79, N = 4: the whole
-orbit from a quarter period, every Floquet multiplier) and in phase (28/26/80: the symmetric subspace)."""
+orbit from a quarter period, every Floquet multiplier; also driven at the carrier, where the set runs backwards and
+the symmetry steps the other way, S^-1) and in phase (28/26/80: the symmetric subspace)."""
 
 from __future__ import annotations
 
@@ -21,9 +22,11 @@ from conftest import MODELS
 
 SEQUENTIAL = ["planetary.stage.sun.teeth=29", "planetary.stage.planet.teeth=25", "planetary.stage.ring.teeth=79",
               "stiffness.positions=64"]
+#: the same set driven at the carrier (sun out): it runs backwards, x(t + T/N) = S^-j x(t)
+BACKWARDS = SEQUENTIAL + ['drive.shaft="output"', 'load.output.shaft="input"', 'drive.speed="800 rpm"']
 
 
-@pytest.mark.parametrize("overrides, step", [(SEQUENTIAL, 1), (["stiffness.positions=64"], 0)])
+@pytest.mark.parametrize("overrides, step", [(SEQUENTIAL, 1), (BACKWARDS, 3), (["stiffness.positions=64"], 0)])
 def test_cyclic_shooting_reproduces_the_full_period(overrides, step):
     system = compile_system(load_train(MODELS / "planetary_set.toml", overrides))
     symmetry = cyclic_symmetry(system)
@@ -42,7 +45,7 @@ def test_cyclic_shooting_reproduces_the_full_period(overrides, step):
         assert np.abs(symmetric.multipliers).max() <= largest * (1 + 1e-9)
 
 
-@pytest.mark.parametrize("overrides", [SEQUENTIAL, ["stiffness.positions=64"]])
+@pytest.mark.parametrize("overrides", [SEQUENTIAL, BACKWARDS, ["stiffness.positions=64"]])
 def test_preconditioned_shooting_lands_on_the_kernel_orbit(overrides, monkeypatch):
     """Consistency (a second route to the same fixed point): GMRES on kernel runs (corrections not allowed) lands on
     the orbit of the kernel's RK4 steps that the exact homogeneous columns give, to 1e-8 (measured 5e-13, 2e-11 in
