@@ -165,3 +165,25 @@ def test_cli_runs_and_describes_a_carrier_driven_set(tmp_path, capsys):
     assert main(["run", str(path), "--json"]) == 0
     run = json.loads(capsys.readouterr().out)
     assert not run.get("warnings")
+
+
+def test_bundled_step_up_stage_runs_in_phase():
+    """The bundled ``planetary_step_up`` (28/26/80, N = 4, carrier in at 800 N m and 800 rpm, sun out): the sun's load
+    is Willis' 800 z_s / (z_s + z_r) N m (1e-12); its shot steady state is in phase (28 / 4 integer): every planet's
+    sun and ring meshes run alike (1e-9 of their swing) and the sun's bearing force cancels (below 1e-9 of the mesh
+    forces' swing; Parker 2000, theory)."""
+    from conftest import MODELS
+
+    train = load_train(MODELS / "planetary_step_up.toml")
+    part = train.planetary["stage"]
+    assert (part.input, part.output, part.fixed) == ("carrier", "sun", "ring")
+    assert train.loads["generator"].torque == pytest.approx(800.0 * 28 / 108, rel=1e-12)
+    system = compile_system(train)
+    trajectory = steady_state(system, 512).trajectory
+    outputs = evaluate(system, trajectory.time, trajectory.q, trajectory.q_rate)
+    for central in ("sun", "ring"):
+        first = outputs[f"stage_{central}_planet1_dte_m"]
+        for n in range(2, 5):
+            assert np.abs(outputs[f"stage_{central}_planet{n}_dte_m"] - first).max() < 1e-9 * np.ptp(first)
+    swing = np.ptp(outputs["stage_sun_planet1_normal_0_n"])
+    assert max(np.ptp(outputs[f"stage_sun_f{axis}_n"]) for axis in "xy") < 1e-9 * swing
