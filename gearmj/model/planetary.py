@@ -1,15 +1,19 @@
 """A planetary set as a part of a gear train: its checks, kinematics, static torques and resolved form.
 
-In the train a set is an edge from the shaft of its sun (the input, on the drive side) to the shaft of its output
-member; the third member is held by the housing. Kinematics (Willis, z_s (w_s - w_c) = -z_r (w_r - w_c)):
+In the train a set is an edge between the shafts of its two turning members; the third member is held by the
+housing. Kinematics (Willis, z_s (w_s - w_c) = -z_r (w_r - w_c)), each as (forward input -> forward output):
 
-* ring held, carrier output: w_c = w_s z_s / (z_s + z_r), same sense as the sun;
-* carrier held (a star set), ring output: w_r = -w_s z_s / z_r, the opposite sense.
+* ring held (sun -> carrier): w_c = w_s z_s / (z_s + z_r), same sense as the sun;
+* carrier held, a star set (sun -> ring): w_r = -w_s z_s / z_r, the opposite sense;
+* sun held (carrier -> ring): w_r = w_c (1 + z_s / z_r), same sense as the carrier.
 
-Static torques (frictionless): the output torque is T_s w_s / |w_out| (power balance), the held member reacts the
-difference. Power must flow sun -> planets -> ring in the carrier frame, which is the case for both arrangements
-above; a set driven at the carrier or the ring (a speed increaser), a held sun or a differential (no member held)
-is refused with a sentence naming the part. :func:`planetary_part` builds the phase-A description
+Either end may be the drive side. Driven at the forward input the power flows sun -> planets -> ring in the
+carrier frame; driven at the forward output (the carrier driving the sun with the ring held: the step-up stage of
+a wind turbine; the ring driving the sun or the carrier) the set is the same set running backwards
+(:mod:`gearmj.planetary.model`, ``direction = -1``), with the same static loads on the same flanks. Static torques
+(frictionless, Willis): T_s : T_r : T_c = 1 : z_r / z_s : -(1 + z_r / z_s); the train's power balance gives the
+torque of the member on the load side, and :data:`SUN_SHARE` the sun's. A differential (no member held) and two
+held members are refused with a sentence naming the part. :func:`planetary_part` builds the phase-A description
 (:class:`gearmj.planetary.model.PlanetarySet`) of a set at its operating point in the train and runs the phase-A
 geometry checks (assembly, centre distances, interference, neighbours), their errors named by the part.
 """
@@ -25,8 +29,12 @@ from gearmj.errors import ModelError
 from gearmj.model.planetary_schema import MEMBERS, PlanetaryInput
 from gearmj.model.schema import Gear, Support
 
-#: members that may be held, and the output member of each
-OUTPUT_OF = {"ring": "carrier", "carrier": "ring"}
+#: members that may be held, and the (input, output) members of each when the power flows sun -> ring in the
+#: carrier frame (direction +1)
+FORWARD = {"ring": ("sun", "carrier"), "carrier": ("sun", "ring"), "sun": ("carrier", "ring")}
+#: |T_s / T_m| of each member (Willis, T_s : T_r : T_c = 1 : z_r / z_s : -(1 + z_r / z_s)) as a function of z_s, z_r
+SUN_SHARE = {"sun": lambda z_s, z_r: Fraction(1), "ring": lambda z_s, z_r: Fraction(z_s, z_r),
+             "carrier": lambda z_s, z_r: Fraction(z_s, z_s + z_r)}
 
 
 @dataclass(frozen=True)
@@ -38,7 +46,7 @@ class MemberPart:
     fixed: bool
     joint_stiffness: float          # to its shaft, or of the hold, N m/rad (inf: rigid)
     joint_damping_ratio: float
-    speed: float                    # nominal speed in the sun's sense, rad/s (negative: turns against the sun)
+    speed: float                    # nominal speed in the sense of the sun's static torque, rad/s
     bearing_stiffness: float        # isotropic housing bearing, N/m (inf: rigid, 0: floating)
 
 
@@ -50,8 +58,8 @@ class PlanetaryPart:
     pset: object                    # gearmj.planetary.model.PlanetarySet (sun torque and speed, held member)
     geometry: object                # gearmj.planetary.geometry.PlanetaryGeometry (checked)
     members: dict[str, MemberPart]
-    output: str                     # "carrier" | "ring"
-    sense: float                    # +1: the sun turns about world +z (counter-clockwise)
+    output: str                     # the member on the load side (FORWARD's output, or its input running backwards)
+    sense: float                    # +1: the sun's static torque is about world +z (counter-clockwise)
     position: tuple[float, float]   # the set's axis in the world xy plane, m
     axial: float                    # world z of the mid-face, m
     angle: float                    # world polar angle of planet 1 at t = 0, rad
@@ -67,8 +75,23 @@ class PlanetaryPart:
         return self.pset.operating.fixed
 
     @property
-    def sun_shaft(self) -> str:
+    def direction(self) -> int:
+        """+1: driven at FORWARD's input; -1: driven at its output, the set running backwards (module doc)."""
+        return self.pset.operating.direction
+
+    @property
+    def input(self) -> str:
+        """The driven member (on the drive side)."""
+        return next(m for m in FORWARD[self.fixed] if m != self.output)
+
+    @property
+    def sun_shaft(self) -> str | None:
         return self.members["sun"].shaft
+
+    @property
+    def forward_shafts(self) -> tuple[str, str]:
+        """The shafts of FORWARD's (input, output) members."""
+        return tuple(self.members[m].shaft for m in FORWARD[self.fixed])
 
     @property
     def output_shaft(self) -> str:
@@ -76,9 +99,10 @@ class PlanetaryPart:
 
     @property
     def mesh_period(self) -> float:
-        """The period of every mesh of the set in the carrier frame, lambda / (r_bs (w_s - w_c)), s."""
+        """The period of every mesh of the set in the carrier frame, lambda / (r_bs |w_s - w_c|), s."""
         sun = self.geometry.sun_mesh
-        return sun.base_pitch / (sun.pinion.base_radius * (self.members["sun"].speed - self.members["carrier"].speed))
+        relative = abs(self.members["sun"].speed - self.members["carrier"].speed)
+        return sun.base_pitch / (sun.pinion.base_radius * relative)
 
     def world_angle(self, psi: float) -> float:
         """World polar angle at t = 0 of the carrier-frame angle ``psi`` (measured in the sun's sense), rad."""
@@ -86,20 +110,17 @@ class PlanetaryPart:
 
 
 def held_member(name: str, set_input: PlanetaryInput) -> str:
-    """The held member of set ``name`` (checked: exactly one of ring and carrier, the others on shafts)."""
+    """The held member of set ``name`` (checked: exactly one member held, the others on shafts)."""
     prefix = f"planetary.{name}"
     held = [m for m in MEMBERS if getattr(set_input, m).fixed]
     for m in MEMBERS:
         member = getattr(set_input, m)
         if member.fixed and member.shaft is not None:
             raise ModelError(f"{prefix}.{m}: give either shaft = {member.shaft!r} or fixed = true, not both.")
-    if "sun" in held:
-        raise ModelError(f"{prefix}.sun.fixed = true: a held sun is not supported (the sun drives the set); hold the "
-                         "ring or the carrier.")
     if len(held) != 1:
-        raise ModelError(f"{prefix}: {'no member is' if not held else 'both ring and carrier are'} held; hold exactly "
-                         "one of ring and carrier (fixed = true) and connect the other to a shaft (a differential "
-                         "with two inputs is not supported).")
+        raise ModelError(f"{prefix}: {'no member is' if not held else ' and '.join(held) + ' are'} held; hold exactly "
+                         "one of sun, ring and carrier (fixed = true) and connect the others to shafts (a "
+                         "differential with two inputs is not supported).")
     for m in MEMBERS:
         if m not in held and getattr(set_input, m).shaft is None:
             raise ModelError(f"{prefix}.{m}.shaft is missing: the {m} must turn with a shaft of the train (or be the "
@@ -160,16 +181,18 @@ def check_planetary(name: str, set_input: PlanetaryInput, shafts: dict) -> None:
 
 
 def speed_ratio(sun_teeth: int, ring_teeth: int, fixed: str) -> Fraction:
-    """Output speed over sun speed, signed about the same axis (module docstring), exactly."""
+    """FORWARD's output speed over its input speed, signed about the same axis (module docstring), exactly."""
     if fixed == "ring":
         return Fraction(sun_teeth, sun_teeth + ring_teeth)
+    if fixed == "sun":
+        return 1 + Fraction(sun_teeth, ring_teeth)
     return -Fraction(sun_teeth, ring_teeth)
 
 
 def mesh_frequency_ratio(sun_teeth: int, ring_teeth: int, fixed: str) -> Fraction:
-    """The set's mesh frequency (carrier frame) over the sun's speed in revolutions per second, exactly:
-    z_s (w_s - w_c) / w_s."""
-    return sun_teeth * (1 - (speed_ratio(sun_teeth, ring_teeth, fixed) if fixed == "ring" else 0))
+    """The set's mesh frequency (carrier frame) over FORWARD's input speed in revolutions per second, exactly:
+    z_s |w_s - w_c| / |w_in| (z_s z_r / (z_s + z_r) with the ring held, z_s otherwise)."""
+    return sun_teeth * (1 - speed_ratio(sun_teeth, ring_teeth, fixed) if fixed == "ring" else 1)
 
 
 def _module(set_input: PlanetaryInput) -> float:
@@ -177,9 +200,11 @@ def _module(set_input: PlanetaryInput) -> float:
 
 
 def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_speed: float, sense: float,
-                   position: tuple[float, float], oil_temperature: float) -> PlanetaryPart:
-    """The resolved set ``name`` driven at its sun by ``sun_torque`` (N m) at ``sun_speed`` (rad/s > 0) turning in
-    ``sense`` about world z, on the axis ``position``; phase-A checks with the part named in the errors."""
+                   position: tuple[float, float], oil_temperature: float, direction: int = 1) -> PlanetaryPart:
+    """The resolved set ``name`` with the static torque ``sun_torque`` (N m) on its sun about ``sense`` (world z),
+    the sun turning relative to the carrier at ``sun_speed`` (rad/s > 0) along it (``direction`` +1, driven at
+    FORWARD's input) or against it (-1, driven at its output), on the axis ``position``; phase-A checks with the
+    part named in the errors."""
     from gearmj.planetary.geometry import planetary_geometry
     from gearmj.planetary.meshes import check_method
     from gearmj.planetary.model import Carrier, PlanetaryOperating, PlanetarySet, RingGear, kinematics
@@ -187,8 +212,8 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
     prefix = f"planetary.{name}"
     fixed = held_member(name, set_input)
     if not sun_torque > 0:
-        raise ModelError(f"{prefix}: the static torque on the sun is {sun_torque:.6g} N m; the sun must be driven "
-                         "(a positive torque from the drive side).")
+        raise ModelError(f"{prefix}: the static torque on the sun is {sun_torque:.6g} N m; the set must transmit "
+                         "a positive torque (from the drive side to a load).")
 
     def support(member) -> Support:
         return Support(bearing_stiffness_x=member.bearing_stiffness, bearing_stiffness_y=member.bearing_stiffness)
@@ -216,7 +241,7 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
     hold = getattr(set_input, fixed).torsional_stiffness
     operating = PlanetaryOperating(sun_torque=sun_torque, sun_speed=sun_speed, fixed=fixed,
                                    fixed_stiffness=math.inf if hold is None else hold,
-                                   oil_temperature=oil_temperature)
+                                   oil_temperature=oil_temperature, direction=direction)
     pset = PlanetarySet(sun=sun, planet=planet_gear, ring=ring, carrier=carrier, planets=set_input.planets,
                         module=_module(set_input), operating=operating, pressure_angle=set_input.pressure_angle,
                         planet_angles=set_input.planet_angles, center_distance=set_input.center_distance,
@@ -240,7 +265,8 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
         geom.ring_mesh.gear.root_radius + 6 * module
     count = set_input.planets
     errors = tuple(zip(planet.radial_pin_errors or (0.0,) * count, planet.tangential_pin_errors or (0.0,) * count))
-    return PlanetaryPart(name, pset, geom, members, OUTPUT_OF[fixed], sense, position, set_input.position,
+    output = FORWARD[fixed][1 if direction > 0 else 0]
+    return PlanetaryPart(name, pset, geom, members, output, sense, position, set_input.position,
                          set_input.angle, rim, errors)
 
 
