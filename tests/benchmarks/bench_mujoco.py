@@ -14,6 +14,7 @@ Run: ``python tests/benchmarks/bench_mujoco.py [MODEL ...]``.
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
 import time
@@ -107,7 +108,8 @@ def report_callbacks(bench: Bench, path: str, timings: tuple[float, float, float
           f"({steps // bench.steps_per_cycle} cycles of {bench.steps_per_cycle})")
     print(f"  bare rollout {steps / bare:10.0f} steps/s; compiled callback {steps / compiled:10.0f} steps/s; "
           f"Python callback {steps / python:8.0f} steps/s")
-    print(f"  steps/s ratio, compiled callback / bare rollout (median of {pairs} interleaved pairs): {1 / ratio:.3f}")
+    print(f"  steps/s ratio, compiled callback / bare rollout (median of {pairs} interleaved pairs): {1 / ratio:.3f} "
+          f"(load average {os.getloadavg()[0]:.2f})")
     print(f"  steps/s ratio, Python callback / bare rollout: {1 / python_ratio:.3f}")
 
 
