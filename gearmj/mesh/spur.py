@@ -198,10 +198,7 @@ def periodic_cell(phase: float, count: int) -> tuple[int, int, float]:
     x = phase * count
     j = math.floor(x)
     j0 = int(j) % count
-    j1 = j0 + 1  # (j0 + 1) % count without a second integer division
-    if j1 == count:
-        j1 = 0
-    return j0, j1, x - j
+    return j0, (j0 + 1) % count, x - j
 
 
 @njit(cache=True, inline="always")
