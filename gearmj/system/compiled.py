@@ -186,9 +186,8 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
                 out[ints[m, 2 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
                                         + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
             continue
-        for r in range(12):  # a loop, not local[:] = 0.0: no memset call
-            local[r] = 0.0
-            local_rate[r] = 0.0
+        local[:] = 0.0
+        local_rate[:] = 0.0
         for k in range(count):  # gather the 12 (helical) or 6 (spur) mesh coordinates through the selection entries
             row, at, c = ints[m, 2 + MAX_ENTRIES + k], ints[m, 2 + k], floats[m, k]
             local[row] += c * q[at]

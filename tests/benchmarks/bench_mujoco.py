@@ -3,8 +3,9 @@
 For each model (default: the NASA-ART spur and helical pairs and the three-stage train):
 
 1. Steps per second of ``mujoco.rollout`` with the compiled mesh callback / bare ``rollout`` of the same model
-   without it, as interleaved pairs of runs, median of the pair ratios (issue 11 asks >= 0.9 on the three-stage
-   train); the Python reference callback / bare (fewer pairs).
+   without it, as interleaved pairs of runs, median of the pair ratios, with the load average (issue 18 asks >= 0.95
+   for every pair and train); the Python reference callback / bare (fewer pairs). The per-call cost of the callback
+   itself: ``bench_callback_calls.py``.
 2. ``rollout`` / a Python ``mj_step`` loop, both with the compiled callback (trains run through ``rollout``).
 3. The MuJoCo run / the lumped RK4 (:mod:`gearmj.lumped.kernel`) over the same steps from the same start, with the
    largest difference of the two records (equal accuracy: the same RK4 steps of the same equations).
