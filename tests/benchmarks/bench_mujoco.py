@@ -3,8 +3,9 @@
 For each model (default: the NASA-ART spur and helical pairs and the three-stage train):
 
 1. Steps per second of ``mujoco.rollout`` with the compiled mesh callback / bare ``rollout`` of the same model
-   without it, as interleaved pairs of runs, median of the pair ratios (issue 11 asks >= 0.9 on the three-stage
-   train); the Python reference callback / bare (fewer pairs).
+   without it, as interleaved pairs of runs, median of the pair ratios, with the load average (issue 18 asks >= 0.95
+   for every pair and train); the Python reference callback / bare (fewer pairs). The per-call cost of the callback
+   itself: ``bench_callback_calls.py``.
 2. ``rollout`` / a Python ``mj_step`` loop, both with the compiled callback (trains run through ``rollout``).
 3. The MuJoCo run / the lumped RK4 (:mod:`gearmj.lumped.kernel`) over the same steps from the same start, with the
    largest difference of the two records (equal accuracy: the same RK4 steps of the same equations).
@@ -14,6 +15,7 @@ Run: ``python tests/benchmarks/bench_mujoco.py [MODEL ...]``.
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
 import time
@@ -107,7 +109,8 @@ def report_callbacks(bench: Bench, path: str, timings: tuple[float, float, float
           f"({steps // bench.steps_per_cycle} cycles of {bench.steps_per_cycle})")
     print(f"  bare rollout {steps / bare:10.0f} steps/s; compiled callback {steps / compiled:10.0f} steps/s; "
           f"Python callback {steps / python:8.0f} steps/s")
-    print(f"  steps/s ratio, compiled callback / bare rollout (median of {pairs} interleaved pairs): {1 / ratio:.3f}")
+    print(f"  steps/s ratio, compiled callback / bare rollout (median of {pairs} interleaved pairs): {1 / ratio:.3f} "
+          f"(load average {os.getloadavg()[0]:.2f})")
     print(f"  steps/s ratio, Python callback / bare rollout: {1 / python_ratio:.3f}")
 
 
