@@ -49,6 +49,11 @@ MISTAKES = {
     "stability ratio A > B": ["stability", SPUR, "--ratio", "2.5:1.5:11"],
     "train file to a pair command": ["stiffness", str(model_path("two_stage_drivetrain"))],
     "unknown mesh of a train": ["friction", str(model_path("two_stage_drivetrain")), "--mesh", "stage3"],
+    # the range checks of every train part (they used to run for the drive table only)
+    "bearing damping ratio above 1": ["info", str(model_path("two_stage_drivetrain")), "--set",
+                                      "bearing.input.damping_ratio=1.5"],
+    "negative shaft damping ratio": ["info", str(model_path("two_stage_drivetrain")), "--set",
+                                     "shaft.input.torsional_damping_ratio=-0.1"],
     "MuJoCo option on the lumped engine": ["run", SPUR, "--engine", "lumped", "--phase", "actual"],
     "lumped option on MuJoCo": ["run", SPUR, "--engine", "mujoco", "--method", "time"],
     "SDOF on MuJoCo": ["run", SPUR, "--engine", "mujoco", "--dof", "1"],
