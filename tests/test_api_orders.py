@@ -41,6 +41,7 @@ def test_campbell_crossings_of_the_sdof_pair_and_its_tables(tmp_path):
     assert result.to_json()["dof"] == 1 and len(result.to_json()["crossings"]) == len(table)
 
 
+@pytest.mark.slow
 def test_run_up_takes_a_ramp_of_quantity_strings():
     options = RunUpOptions(dof=1, mesh_orders=1, steps_per_cycle=32, outputs=("dte_m",))
     given = gearmj.run_up("nasa_art_spur", ("2000 rpm", "2500 rpm", "0.4 s"), "lumped", options)

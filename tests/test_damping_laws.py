@@ -155,6 +155,7 @@ def test_default_law_is_unchanged(example_i):
     assert np.array_equal(cycle.damping, 2.0 * example_i.damping.mesh_ratio * k / omega_m)
 
 
+@pytest.mark.slow
 def test_helical_tables_follow_the_law(helical_art):
     """Helical tables, mu = 0: with the constant law the gear's torsional mesh damping is one value over the
     cycle, 2 zeta sqrt(k_m m_e) r_bg^2 (C = (c / k(t)) K(t) and K_tz,tz = k(t) r_bg^2); proportional has the

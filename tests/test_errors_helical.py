@@ -163,6 +163,7 @@ def runout_dte_shift(dof: int, runout: float, phase: float) -> tuple[np.ndarray,
     return dte[0] - dte[1], -runout * np.cos(roll / mesh.gear_radius - math.radians(phase))
 
 
+@pytest.mark.slow
 def test_a_uniform_error_moves_the_dte_by_itself_as_in_the_6_dof_model():
     """Runout: the same eps on every slice of every line is undone by a pinion rotation eps / r_bp that leaves every
     slice load unchanged, so DTE_err - DTE = eps(s) exactly (elastic supports, mu 0.04): 12-DOF and 6-DOF alike
