@@ -13,11 +13,9 @@ import pytest
 import scipy.linalg
 
 from gearmj.lumped.modal import averaged_frequencies
-from gearmj.lumped.orbit import steady_state
-from gearmj.system import reduction, static_state
-from gearmj.system.compiled import reference_loads
+from gearmj.system import static_state
 
-from test_planetary_train_physics import friction_losses, lin_parker_system
+from test_planetary_train_physics import assert_friction_power_balance, assert_train_matches_standalone, lin_parker_system
 
 Z_S, Z_P, Z_R = 36, 24, 84
 
@@ -99,18 +97,7 @@ def test_friction_dissipates_with_the_sun_held(driven, tmp_path):
     steady state by shooting: at every table node the power of all mesh forces on the nominal motion is minus He's
     friction loss of every pair (1e-9), and the cycle-mean loss is positive; the multipliers inside the unit circle."""
     train, system = lin_parker_system(tmp_path, 3, held="sun", mu=0.1, speed=1000.0, torque=500.0, driven=driven)
-    part = train.planetary["lp"]
-    steady = steady_state(system, 480)
-    assert np.abs(steady.multipliers).max() < 1.0
-    trajectory = steady.trajectory
-    rigid = reduction(system).rigid
-    nodes = np.arange(0, 480, 12)
-    losses = friction_losses(part, system, trajectory.time[nodes], trajectory.q[nodes], trajectory.q_rate[nodes])
-    loss = sum(losses.values())
-    for k, index in enumerate(nodes):
-        power = rigid @ reference_loads(system, trajectory.q[index], trajectory.q_rate[index], trajectory.time[index])
-        assert power == pytest.approx(-loss[k], rel=1e-9, abs=1e-9 * np.abs(loss).max())
-    assert loss.mean() > 0.05 * np.abs(loss).max()
+    assert_friction_power_balance(train, system)
 
 
 @pytest.mark.parametrize("driven", ["sun", "other"])
@@ -120,18 +107,8 @@ def test_train_path_reproduces_the_standalone_set_with_the_sun_held(driven, tmp_
     deflection to 2e-2 of its swing, measured 6.3e-3 (carrier in) and 7.6e-4 (ring in). The two hold different
     rigid rotations of the turning frame (the train the mass-weighted one, phase A the carrier at its nominal
     speed): the ring-held set differs by the same order, 3.6e-4 driven at the sun and 5.9e-3 at the carrier."""
-    from gearmj.lumped.shooting import periodic_steady_state
-    from gearmj.planetary.system import planetary_system
-
     train, system = lin_parker_system(tmp_path, 3, held="sun", mu=0.1, speed=1000.0, torque=500.0, driven=driven)
-    steady = steady_state(system, 480)
-    standalone = planetary_system(train.planetary["lp"].pset)
-    reference = periodic_steady_state(standalone.system, 480)
-    for n in range(1, 4):
-        for central in ("sun", "ring"):
-            train_dte = steady.trajectory.q @ system.outputs[f"lp_{central}_planet{n}_dte_m"][0]
-            alone = reference.trajectory.q @ standalone.system.outputs[f"{central}_planet{n}_m"][0]
-            assert np.abs(train_dte - alone).max() <= 2e-2 * np.ptp(alone)
+    assert_train_matches_standalone(train, system, 2e-2)
 
 
 @pytest.mark.slow

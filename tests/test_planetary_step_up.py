@@ -17,12 +17,11 @@ from gearmj.cli import main
 from gearmj.lumped.modal import averaged_frequencies
 from gearmj.lumped.orbit import steady_state
 from gearmj.model.loader import load_train
-from gearmj.system import compile_system, evaluate, reduction, static_state
-from gearmj.system.compiled import reference_loads
+from gearmj.system import compile_system, evaluate, static_state
 
 from planetary_fixtures import lin_parker_train
-from test_planetary_lumped import PUBLISHED
-from test_planetary_train_physics import friction_losses, groups, lin_parker_system, ohlendorf_loss_factor
+from test_planetary_train_physics import (assert_friction_power_balance, assert_table_2, friction_losses,
+                                          lin_parker_system, ohlendorf_loss_factor)
 
 Z_S, Z_P, Z_R = 36, 24, 84
 
@@ -58,14 +57,7 @@ def test_lin_parker_table_2_driven_at_the_carrier(planets, tmp_path):
     """Carrier driven, ring held, at 1e-3 rpm (Lin & Parker's Omega_c = 0 limit): Table 2's frequencies (rtol 1e-3)
     with multiplicities rotational 1, translational 2, planet N - 3."""
     _, system = lin_parker_system(tmp_path, planets, speed=1e-3, driven="other")
-    found = groups(averaged_frequencies(system))
-    rotational, translational, planet = PUBLISHED[planets]
-    expected = sorted([(f, 1) for f in rotational] + [(f, 2) for f in translational]
-                      + [(f, planets - 3) for f in planet])
-    assert len(found) == len(expected)
-    for (f, multiplicity), (f_ref, m_ref) in zip(found, expected):
-        assert f == pytest.approx(f_ref, rel=1e-3)
-        assert multiplicity == m_ref
+    assert_table_2(system, planets)
 
 
 def test_running_backwards_keeps_the_gyroscopic_spectrum(tmp_path):
@@ -86,18 +78,7 @@ def test_friction_dissipates_when_the_set_runs_backwards(held, tmp_path):
     sliding speeds from the geometry at the reversed carrier-frame speeds), to 1e-9, and the cycle-mean loss is
     positive (a wrong friction sign would make it negative). The Floquet multipliers are inside the unit circle."""
     train, system = lin_parker_system(tmp_path, 3, held=held, mu=0.1, speed=1000.0, driven="other")
-    part = train.planetary["lp"]
-    steady = steady_state(system, 480)
-    assert np.abs(steady.multipliers).max() < 1.0
-    trajectory = steady.trajectory
-    rigid = reduction(system).rigid
-    nodes = np.arange(0, 480, 12)
-    losses = friction_losses(part, system, trajectory.time[nodes], trajectory.q[nodes], trajectory.q_rate[nodes])
-    loss = sum(losses.values())
-    for k, index in enumerate(nodes):
-        power = rigid @ reference_loads(system, trajectory.q[index], trajectory.q_rate[index], trajectory.time[index])
-        assert power == pytest.approx(-loss[k], rel=1e-9, abs=1e-9 * np.abs(loss).max())
-    assert loss.mean() > 0.05 * np.abs(loss).max()
+    assert_friction_power_balance(train, system)
 
 
 def test_mean_friction_loss_of_every_mesh_is_ohlendorfs_driven_at_the_carrier(tmp_path):

@@ -44,14 +44,9 @@ def groups(frequencies: np.ndarray, rtol: float = 1e-6) -> list[tuple[float, int
             out.append((float(f), 1))
     return out
 
-
-@pytest.mark.parametrize("planets", [3, 4, 5])
-def test_lin_parker_table_2_through_the_train_path(planets, tmp_path):
-    """The train with Table 1's set (at 1e-3 rpm: Lin & Parker's Omega_c = 0 limit; the carrier frame's gyroscopic
-    split of the translational pairs is then 1e-8) has Table 2's frequencies
-    (rtol 1e-3, as phase A; measured max 3.5e-4) with Lin & Parker's multiplicities: rotational 1, translational 2,
-    planet N - 3 (the rigid rotation is not a coordinate of the train's relative form)."""
-    _, system = lin_parker_system(tmp_path, planets, speed=1e-3)
+def assert_table_2(system, planets: int) -> None:
+    """Lin & Parker 1999 Table 2's frequencies of ``planets`` planets (rtol 1e-3) with their multiplicities:
+    rotational 1, translational 2, planet N - 3."""
     found = groups(averaged_frequencies(system))
     rotational, translational, planet = PUBLISHED[planets]
     expected = sorted([(f, 1) for f in rotational] + [(f, 2) for f in translational]
@@ -60,6 +55,51 @@ def test_lin_parker_table_2_through_the_train_path(planets, tmp_path):
     for (f, multiplicity), (f_ref, m_ref) in zip(found, expected):
         assert f == pytest.approx(f_ref, rel=1e-3)
         assert multiplicity == m_ref
+
+
+def assert_friction_power_balance(train, system, name: str = "lp", samples: int = 480) -> None:
+    """Over the shooting steady state (multipliers inside the unit circle): at every 12th sample the power of all
+    mesh forces on the nominal motion is minus He's friction loss of every pair (1e-9), and the mean loss is
+    positive (a wrong friction sign makes it negative)."""
+    steady = steady_state(system, samples)
+    assert np.abs(steady.multipliers).max() < 1.0
+    trajectory = steady.trajectory
+    rigid = reduction(system).rigid
+    nodes = np.arange(0, samples, 12)
+    losses = friction_losses(train.planetary[name], system, trajectory.time[nodes], trajectory.q[nodes],
+                             trajectory.q_rate[nodes])
+    loss = sum(losses.values())
+    for k, index in enumerate(nodes):
+        power = rigid @ reference_loads(system, trajectory.q[index], trajectory.q_rate[index], trajectory.time[index])
+        assert power == pytest.approx(-loss[k], rel=1e-9, abs=1e-9 * np.abs(loss).max())
+    assert loss.mean() > 0.05 * np.abs(loss).max()
+
+
+def assert_train_matches_standalone(train, system, tolerance: float, samples: int = 480):
+    """Every sun-planet and ring-planet mesh deflection of the train's steady state within ``tolerance`` of its swing
+    in phase A's standalone system of the same set; returns both steady states."""
+    from gearmj.lumped.shooting import periodic_steady_state
+    from gearmj.planetary.system import planetary_system
+
+    steady = steady_state(system, samples)
+    standalone = planetary_system(train.planetary["lp"].pset)
+    reference = periodic_steady_state(standalone.system, samples)
+    for n in range(1, train.planetary["lp"].pset.planets + 1):
+        for central in ("sun", "ring"):
+            train_dte = steady.trajectory.q @ system.outputs[f"lp_{central}_planet{n}_dte_m"][0]
+            alone = reference.trajectory.q @ standalone.system.outputs[f"{central}_planet{n}_m"][0]
+            assert np.abs(train_dte - alone).max() <= tolerance * np.ptp(alone)
+    return steady, reference
+
+
+@pytest.mark.parametrize("planets", [3, 4, 5])
+def test_lin_parker_table_2_through_the_train_path(planets, tmp_path):
+    """The train with Table 1's set (at 1e-3 rpm: Lin & Parker's Omega_c = 0 limit; the carrier frame's gyroscopic
+    split of the translational pairs is then 1e-8) has Table 2's frequencies
+    (rtol 1e-3, as phase A; measured max 3.5e-4) with Lin & Parker's multiplicities: rotational 1, translational 2,
+    planet N - 3 (the rigid rotation is not a coordinate of the train's relative form)."""
+    _, system = lin_parker_system(tmp_path, planets, speed=1e-3)
+    assert_table_2(system, planets)
 
 
 def test_carrier_frame_terms_split_each_bearing_mode_by_the_carrier_speed(tmp_path):
@@ -83,18 +123,8 @@ def test_train_path_reproduces_the_standalone_set(tmp_path):
     Floquet multipliers (1e-5: the train's are the Magnus map's). (With the carrier turning the two differ at 1e-4:
     phase A holds the carrier at its nominal speed, the train the mass-weighted rigid rotation, which Lin & Parker's
     centripetal and Coriolis terms see.)"""
-    from gearmj.lumped.shooting import periodic_steady_state
-    from gearmj.planetary.system import planetary_system
-
     train, system = lin_parker_system(tmp_path, 3, held="carrier", mu=0.1, speed=3000.0)
-    steady = steady_state(system, 480)
-    standalone = planetary_system(train.planetary["lp"].pset)
-    reference = periodic_steady_state(standalone.system, 480)
-    for n in range(1, 4):
-        for central in ("sun", "ring"):
-            train_dte = steady.trajectory.q @ system.outputs[f"lp_{central}_planet{n}_dte_m"][0]
-            alone = reference.trajectory.q @ standalone.system.outputs[f"{central}_planet{n}_m"][0]
-            assert np.abs(train_dte - alone).max() <= 1e-9 * np.ptp(alone)
+    steady, reference = assert_train_matches_standalone(train, system, 1e-9)
     # the train path's multipliers are its Magnus map's (gearmj.lumped.symmetry; measured 2e-6 from RK4's)
     np.testing.assert_allclose(np.sort(np.abs(steady.multipliers))[-3:], np.sort(np.abs(reference.multipliers))[-3:],
                                rtol=1e-5)
