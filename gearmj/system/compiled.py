@@ -37,13 +37,17 @@ MAX_ENTRIES = 32
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address, per-pair table address and the address of its
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
 #: of its stiffness factors (0: none) and their address
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 15
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 18
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
 HELICAL_ERRORS = TAIL + 8
 #: a helical mesh with the unilateral law (gearmj.mesh.helical_contact): error-period nodes (0: linear), slices, and
 #: the addresses of the slice rows (one cycle, the P stiffness samples) and of the slice errors
 HELICAL_CONTACT = TAIL + 11
+#: a linear helical mesh with rank-2 stiffness factors and no errors: its factors composed with its selection (see
+#: :func:`composed_factors`): the number U of its distinct state slots (0: not composed), the address of the
+#: (P, 2, U, 2) composed factors and of the U slots
+COMPOSED = TAIL + 15
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
@@ -143,6 +147,10 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             if factors is not None:  # K_j = L_j R_j^T of low rank: the law reads the factors
                 ints[m, TAIL + 6:TAIL + 8] = factors.shape[3], factors.ctypes.data
                 tables.append(factors)
+                if mesh.error_loads is None and not mesh.nonlinear and factors.shape[3] == 2:  # rank 2 (measured)
+                    slots_u, composed = composed_factors(factors, rows, ints[m, 2:2 + count], floats[m, :count])
+                    ints[m, COMPOSED:COMPOSED + 3] = len(slots_u), composed.ctypes.data, slots_u.ctypes.data
+                    tables += [composed, slots_u]
         holds.append(hold if mesh.kind == "spur" and mesh.nonlinear else None)
         ints[m, TAIL + 4] = PHASES[phase]
         ints[m, TAIL + 5] = addresses[mesh.pinion_hinge]
@@ -151,6 +159,37 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
                                                   mesh.roll_speed, mesh.roll_offset)
     return PackedMeshes(ints[:len(system.meshes)], floats[:len(system.meshes)], tuple(tables), np.zeros((4, 12)),
                         tuple(holds))
+
+
+def composed_factors(factors: np.ndarray, rows: np.ndarray, slots: np.ndarray, coefficients: np.ndarray):
+    """The distinct state slots U of a helical mesh's selection entries (mesh row, slot, coefficient) and its
+    stiffness factors (P, 2, 12, r) composed with the selection S (12 x U): (P, 2, U, r) = S^T L_j, S^T R_j, so that
+    the loads on the slots are -sum_j w_j (S^T L_j) (S^T R_j)^T (q + beta q') over the slots' own coordinates
+    (the same K_j = L_j R_j^T, summed in another order: equal to round-off)."""
+    slots_u, column = np.unique(slots, return_inverse=True)
+    selection = np.zeros((12, len(slots_u)))
+    np.add.at(selection, (rows, column), coefficients)
+    composed = np.einsum("au,jsak->jsuk", selection, factors)
+    return np.ascontiguousarray(slots_u, dtype=np.int64), np.ascontiguousarray(composed)
+
+
+@numba.njit(cache=True, inline="always")
+def composed_factor_loads(factors: np.ndarray, slots: np.ndarray, phase: float, q: np.ndarray, q_rate: np.ndarray,
+                          beta: float, out: np.ndarray) -> None:
+    """Add -K(s) (q + beta q') over the mesh's own state ``slots`` (U) to ``out``, K blended linearly at ``phase``
+    from the (P, 2, U, 2) rank-2 factors composed with the selection (:func:`composed_factors`)."""
+    j0, j1, w = periodic_cell(phase, factors.shape[0])
+    a0, a1, b0, b1 = 0.0, 0.0, 0.0, 0.0
+    for u in range(slots.shape[0]):
+        x = q[slots[u]] + beta * q_rate[slots[u]]
+        a0 += factors[j0, 1, u, 0] * x
+        a1 += factors[j0, 1, u, 1] * x
+        b0 += factors[j1, 1, u, 0] * x
+        b1 += factors[j1, 1, u, 1] * x
+    a0, a1, b0, b1 = (1.0 - w) * a0, (1.0 - w) * a1, w * b0, w * b1
+    for u in range(slots.shape[0]):
+        out[slots[u]] -= (factors[j0, 0, u, 0] * a0 + factors[j0, 0, u, 1] * a1 + factors[j1, 0, u, 0] * b0
+                          + factors[j1, 0, u, 1] * b1)
 
 
 def coast_over_period(mesh) -> np.ndarray:
@@ -196,6 +235,11 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
                 at = LOADS + 4 * k
                 out[ints[m, 2 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
                                         + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
+            continue
+        if ints[m, COMPOSED] > 0:  # linear helical, factors composed with the selection: no gather or scatter
+            slots_u = carray(i64_at(ints[m, COMPOSED + 2]), (ints[m, COMPOSED],))
+            composed = carray(f64_at(ints[m, COMPOSED + 1]), (ints[m, tail + 1], 2, ints[m, COMPOSED], 2))
+            composed_factor_loads(composed, slots_u, roll / pitch, q, q_rate, floats[m, base + 5], out)
             continue
         local[:] = 0.0
         local_rate[:] = 0.0
