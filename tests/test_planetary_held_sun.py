@@ -13,9 +13,9 @@ import pytest
 import scipy.linalg
 
 from gearmj.lumped.modal import averaged_frequencies
-from gearmj.system import static_state
 
-from test_planetary_train_physics import assert_friction_power_balance, assert_train_matches_standalone, lin_parker_system
+from test_planetary_train_physics import (assert_friction_power_balance, assert_static_mesh_loads,
+                                          assert_train_matches_standalone, lin_parker_system)
 
 Z_S, Z_P, Z_R = 36, 24, 84
 
@@ -34,11 +34,7 @@ def test_willis_speeds_and_static_torques_with_the_sun_held(driven, tmp_path):
     sun_torque = 250.0 / (1 + Z_R / Z_S) if driven == "sun" else 250.0 * Z_S / Z_R
     load = sun_torque * (Z_R / Z_S if driven == "sun" else 1 + Z_R / Z_S)
     assert train.loads["out"].torque == pytest.approx(load, rel=1e-12)
-    q = static_state(system).q
-    mesh_load = sun_torque / (4 * part.geometry.sun_mesh.pinion.base_radius)
-    for mesh in system.meshes:
-        k_mean = mesh.cycle.stiffness.sum(axis=0).mean()
-        assert k_mean * (q @ mesh.dte_row(system.size)) == pytest.approx(mesh_load, rel=1e-9), mesh.name
+    q = assert_static_mesh_loads(system, part, sun_torque)
     assert system.outputs["lp_sun_torque_n_m"][0] @ q == pytest.approx(sun_torque, rel=1e-9)
 
 

@@ -17,11 +17,11 @@ from gearmj.cli import main
 from gearmj.lumped.modal import averaged_frequencies
 from gearmj.lumped.orbit import steady_state
 from gearmj.model.loader import load_train
-from gearmj.system import compile_system, evaluate, static_state
+from gearmj.system import compile_system, evaluate
 
 from planetary_fixtures import lin_parker_train
-from test_planetary_train_physics import (assert_friction_power_balance, assert_table_2, friction_losses,
-                                          lin_parker_system, ohlendorf_loss_factor)
+from test_planetary_train_physics import (assert_friction_power_balance, assert_static_mesh_loads, assert_table_2,
+                                          friction_losses, lin_parker_system, ohlendorf_loss_factor)
 
 Z_S, Z_P, Z_R = 36, 24, 84
 
@@ -43,11 +43,7 @@ def test_willis_speeds_and_static_torques_driven_at_the_other_member(held, tmp_p
         assert sun / other == pytest.approx(-Z_R / Z_S, rel=1e-12)
         sun_torque, reaction = 250.0 * Z_S / Z_R, -250.0 * Z_S / Z_R * (1 + Z_R / Z_S)
     assert train.loads["out"].torque == pytest.approx(sun_torque, rel=1e-12)
-    q = static_state(system).q
-    load = sun_torque / (4 * part.geometry.sun_mesh.pinion.base_radius)
-    for mesh in system.meshes:
-        k_mean = mesh.cycle.stiffness.sum(axis=0).mean()
-        assert k_mean * (q @ mesh.dte_row(system.size)) == pytest.approx(load, rel=1e-9), mesh.name
+    q = assert_static_mesh_loads(system, part, sun_torque)
     # the held member's reaction along its hinge, in the sense of the sun's static torque
     assert system.outputs[f"lp_{held}_torque_n_m"][0] @ q == pytest.approx(reaction, rel=1e-9)
 

@@ -44,6 +44,17 @@ def groups(frequencies: np.ndarray, rtol: float = 1e-6) -> list[tuple[float, int
             out.append((float(f), 1))
     return out
 
+def assert_static_mesh_loads(system, part, sun_torque: float, planets: int = 4) -> np.ndarray:
+    """The static state of ``system``: every mesh carries sun_torque / (N r_bs) (mean stiffness times its static
+    deflection, 1e-9), the equal load sharing of an errorless set; returns q."""
+    q = static_state(system).q
+    load = sun_torque / (planets * part.geometry.sun_mesh.pinion.base_radius)
+    for mesh in system.meshes:
+        k_mean = mesh.cycle.stiffness.sum(axis=0).mean()
+        assert k_mean * (q @ mesh.dte_row(system.size)) == pytest.approx(load, rel=1e-9), mesh.name
+    return q
+
+
 def assert_table_2(system, planets: int) -> None:
     """Lin & Parker 1999 Table 2's frequencies of ``planets`` planets (rtol 1e-3) with their multiplicities:
     rotational 1, translational 2, planet N - 3."""
@@ -137,15 +148,12 @@ def test_static_torque_balance_of_the_set(held, tmp_path):
     held) or T_s (1 + z_r / z_s) against it (carrier held: T_s + T_r + T_c = 0); the pins carry the carrier's 2 W cos(alpha) each
     (ring held: sum T_s (1 + z_r / z_s) / r_c); the drive torque T_s is the sun's."""
     train, system = lin_parker_system(tmp_path, 4, held=held, torque=250.0)
-    q = static_state(system).q
     part = train.planetary["lp"]
+    q = assert_static_mesh_loads(system, part, 250.0)
     z_s, z_r = part.pset.sun.teeth, part.pset.ring.teeth
     geom = part.geometry
     load = 250.0 / (4 * geom.sun_mesh.pinion.base_radius)
     stiffness = averaged_matrices(system)[0]
-    for mesh in system.meshes:
-        k_mean = mesh.cycle.stiffness.sum(axis=0).mean()
-        assert k_mean * (q @ mesh.dte_row(system.size)) == pytest.approx(load, rel=1e-9), mesh.name
     reaction = system.outputs[f"lp_{held}_torque_n_m"][0] @ q
     expected = 250.0 * (z_r / z_s if held == "ring" else -(1 + z_r / z_s))
     assert reaction == pytest.approx(expected, rel=1e-9)
