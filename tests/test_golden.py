@@ -57,45 +57,48 @@ def compare(value, golden, where: str, scale: float | None = None) -> None:
         assert math.isclose(value, golden, rel_tol=RTOL, abs_tol=atol), f"{where}: {value!r} != {golden!r}"
 
 
-def _unit(channel: str) -> str:
-    return channel.rsplit("_", 1)[-1]
-
-
-def _channels(harmonics: dict, prefix: tuple = ()):
-    """(path, channel name, amplitudes) of every harmonic list of a run's ``harmonics`` (nested by mesh or not)."""
-    for key, value in harmonics.items():
+def _channels(tree: dict, prefix: tuple = ()):
+    """(path, amplitudes) of every channel list (``<name>_<unit>``) of a run's ``harmonics`` or spectrum amplitudes."""
+    for key, value in tree.items():
         if isinstance(value, dict):
             yield from _channels(value, prefix + (key,))
         else:
-            yield prefix + (key,), key, value
+            yield prefix + (key,), value
 
 
-def _dig(payload: dict, path: tuple):
+def _dig(tree: dict, path: tuple):
     for key in path:
-        payload = payload[key]
-    return payload
+        tree = tree[key]
+    return tree
 
 
 def compare_run(value: dict, golden: dict, where: str) -> None:
-    """:func:`compare` with the harmonics of a run held to the floor of their unit, negligible phases skipped."""
-    harmonics = golden.get("harmonics")
-    if not isinstance(harmonics, dict) or "harmonic_phases_rad" not in golden:
+    """:func:`compare` with the harmonics and spectrum lines of a run held to the floor of their unit, negligible
+    phases skipped."""
+    if "harmonic_phases_rad" not in golden:
         return compare(value, golden, where)
-    floors: dict[str, float] = {}
-    for _, channel, amplitudes in _channels(harmonics):
-        floors[_unit(channel)] = max(floors.get(_unit(channel), 0.0), LIST_ATOL * max(map(abs, amplitudes), default=0))
     assert set(value) == set(golden), f"{where}: keys {sorted(set(value) ^ set(golden))}"
+    sections = {"harmonics": golden["harmonics"]} | {"spectrum": golden["spectrum"]["amplitude"]} \
+        if isinstance(golden.get("spectrum"), dict) else {"harmonics": golden["harmonics"]}
+    floors: dict[str, float] = {}
+    for tree in sections.values():
+        for path, amplitudes in _channels(tree):
+            unit = path[-1].rsplit("_", 1)[-1]
+            floors[unit] = max(floors.get(unit, 0.0), LIST_ATOL * max(map(abs, amplitudes), default=0.0))
+    for section, tree in sections.items():
+        mine = value["harmonics"] if section == "harmonics" else value["spectrum"]["amplitude"]
+        for path, amplitudes in _channels(tree):
+            floor, name, lines = floors[path[-1].rsplit("_", 1)[-1]], f"{where}.{section}.{'.'.join(path)}", _dig(mine, path)
+            assert len(lines) == len(amplitudes), f"{name}: length"
+            for k, (a, g) in enumerate(zip(lines, amplitudes)):
+                assert math.isclose(a, g, rel_tol=RTOL, abs_tol=floor), f"{name}[{k}]: {a!r} != {g!r}"
+                if section == "harmonics" and abs(g) > floor:
+                    compare(_dig(value["harmonic_phases_rad"], path)[k], _dig(golden["harmonic_phases_rad"], path)[k],
+                            f"{name} phase[{k}]", math.pi)
     rest = [k for k in golden if k not in ("harmonics", "harmonic_phases_rad")]
-    compare({k: value[k] for k in rest}, {k: golden[k] for k in rest}, where)
-    for path, channel, amplitudes in _channels(harmonics):
-        floor, name = floors[_unit(channel)], f"{where}.harmonics.{'.'.join(path)}"
-        mine, phases, golden_phases = (_dig(value["harmonics"], path), _dig(value["harmonic_phases_rad"], path),
-                                       _dig(golden["harmonic_phases_rad"], path))
-        assert len(mine) == len(amplitudes) and len(phases) == len(golden_phases), f"{name}: length"
-        for k, (a, g) in enumerate(zip(mine, amplitudes)):
-            assert math.isclose(a, g, rel_tol=RTOL, abs_tol=floor), f"{name}[{k}]: {a!r} != {g!r}"
-            if abs(g) > floor:
-                compare(phases[k], golden_phases[k], f"{name} phase[{k}]", math.pi)
+    strip = (lambda run: {k: (v if k != "spectrum" or not isinstance(v, dict) else
+                              {s: w for s, w in v.items() if s != "amplitude"}) for k, v in run.items() if k in rest})
+    compare(strip(value), strip(golden), where)
 
 
 @pytest.mark.parametrize("name, command", CASES, ids=[f"{n}-{c}" for n, c in CASES])
