@@ -113,7 +113,7 @@ def test_lead_deviations_beyond_the_models_reach_are_said():
     would lift off) is said."""
     with pytest.warns(AssumptionWarning, match=r"mesh mesh: lead_slope and misalignment .* left out here"):
         compile_system(load_train(HELICAL, ['pinion.errors.lead_slope="10 um"']), 6)
-    with pytest.warns(AssumptionWarning, match=r"K_Hbeta = 3.9\d > 2 \(ISO 6336-1\): part of the face would lift"):
+    with pytest.warns(AssumptionWarning, match=r"K_Hbeta = 3.4\d > 2 \(ISO 6336-1, partial contact\): part of the face"):
         compile_system(load_train(HELICAL, ['pinion.errors.lead_slope="60 um"']), 12)
 
 

@@ -129,12 +129,13 @@ def test_partial_face_contact_gives_the_iso_partial_contact_face_load_factor():
     triangle over the loaded length b_c, K_Hbeta = 2 b / b_c = sqrt(2 f c_gamma / (F / b)) = 2.980 (measured 3.6e-5;
     tolerance 1e-3: the lift point is resolved by the 16 Gauss slices of a line, which a single node shows as a
     spread of K over the cycle of 0.7 %, tolerance 3 % per node), and the mean normal load is T / (r_bp cos beta_b).
-    The linear law warns of the lift (its full-contact K_Hbeta 1 + x / 2 = 3.22), the unilateral law does not."""
+    The linear law warns of the lift with ISO's partial-contact K_Hbeta (2.98, the value the unilateral law shows), the
+    unilateral law does not warn."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         system = compile_system(load_train(HELICAL, LIFTING + UNILATERAL), 12)
     assert not any("K_Hbeta" in str(w.message) for w in caught)  # the unilateral law models the lift
-    with pytest.warns(AssumptionWarning, match='K_Hbeta = 3.22 > 2.*mesh.contact = "unilateral" lets it lift'):
+    with pytest.warns(AssumptionWarning, match='K_Hbeta = 2.98 > 2.*mesh.contact = "unilateral" lets it lift'):
         linear = compile_system(load_train(HELICAL, LIFTING), 12)
     mesh = system.meshes[0]
     helical = helical_geometry(mesh.pair)

@@ -85,15 +85,17 @@ def mesh_deviations(train: GearTrain, mesh: MeshPart, geom: SpurGeometry) -> tup
 
 def face_load_factor(mesh: MeshPart, geom: SpurGeometry, pinion: GearDeviations, gear: GearDeviations,
                      mean_stiffness: float) -> float:
-    """ISO 6336-1 K_Hbeta = 1 + F_betay c_gamma / (2 F_m / b) of the lead slopes and misalignments of both gears
-    (full contact across the face, K_Hbeta <= 2): the mesh misalignment F_betay = |f_Hb,p + f_Hb,g + (phi_p + phi_g) b|
-    across the common face b, c_gamma = k_mean / b and F_m = T_p / r_bp (docs/orders.md, section 12)."""
+    """ISO 6336-1 K_Hbeta of the lead slopes and misalignments of both gears: with x = F_betay c_gamma / (F_m / b),
+    1 + x / 2 while the whole face carries (x <= 2) and sqrt(2 x) once part of it lifts off (x > 2; the two meet at
+    K_Hbeta = 2). F_betay = |f_Hb,p + f_Hb,g + (phi_p + phi_g) b| is the mesh misalignment across the common face b,
+    c_gamma = k_mean / b and F_m = T_p / r_bp (docs/orders.md, section 12)."""
     face = min(mesh.pair.pinion.face_width, mesh.pair.gear.face_width)
     gap = abs(pinion.lead_slope + gear.lead_slope + (pinion.misalignment + gear.misalignment) * face)
     load = mesh.pair.operating.torque / geom.pinion.base_radius
     if load <= 0:
         return math.inf if gap > 0 else 1.0
-    return 1.0 + gap * mean_stiffness / face / (2.0 * load / face)
+    x = gap * mean_stiffness / face / (load / face)
+    return 1.0 + x / 2.0 if x <= 2.0 else math.sqrt(2.0 * x)
 
 
 def warn_face_load(mesh: MeshPart, factor: float, helical: bool) -> None:
@@ -108,7 +110,7 @@ def warn_face_load(mesh: MeshPart, factor: float, helical: bool) -> None:
                       "out here (solver.dof 12 of a helical pair takes them).", AssumptionWarning, stacklevel=3)
     elif factor > 2.0 and mesh.pair.mesh.contact == "linear":
         warnings.warn(f"mesh {mesh.name}: lead_slope and misalignment give a face load factor K_Hbeta = {factor:.3g} "
-                      "> 2 (ISO 6336-1): part of the face would lift off, which the linear 12-DOF law does not model "
+                      "> 2 (ISO 6336-1, partial contact): part of the face would lift off, which the linear 12-DOF law does not model "
                       "(that part pulls; mesh.contact = \"unilateral\" lets it lift).", AssumptionWarning, stacklevel=3)
 
 
