@@ -197,3 +197,25 @@ def test_mujoco_agrees_with_the_lumped_engine_on_a_separating_helical_run():
     run = mujoco_run(train, cycles=4)
     assert not run.extra["contact"]["event_located"]
     assert any("not event-located" in w for w in run.warnings)
+
+
+@pytest.mark.slow
+def test_a_linear_run_says_when_part_of_the_face_pulls():
+    """The linear 12-DOF law lets a slice pull; its runs say so. Pinion lead slope 80 um at 300 rpm (quasi-static,
+    zeta_m 0.2): the shooting orbit's smallest slice line load equals the frozen-time static states' (an independent
+    Newton solve per table node, :func:`_static_face`) to 1 % (measured 1.1e-3: the orbit samples the RK4 steps and
+    has some dynamics, the static states the table nodes), and the warning quotes it; the separating resonance of the bundled pair (100 lb-in, 19600 rpm,
+    zeta_m 0.005) warns too; 2000 lb-in at 3000 rpm (every slice pressed) does not."""
+    lifting = ['pinion.errors.lead_slope="80 um"', 'operating.speed="300 rpm"', "damping.mesh_ratio=0.2"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AssumptionWarning)   # the K_Hbeta > 2 warning of the compilation
+        linear = compile_system(load_train(HELICAL, lifting), 12)
+        _, _, static_least = _static_face(compile_system(load_train(HELICAL, lifting + UNILATERAL), 12), linear)
+        run = run_lumped(load_train(HELICAL, lifting), 12, method="shooting", steps_per_cycle=2048)
+    message = next(w for w in run.warnings if w.startswith("face separation"))
+    lowest = float(message.split("line load of ")[1].split(" N/m")[0])
+    assert static_least.min() < 0 and lowest == pytest.approx(static_least.min(), rel=1e-2)
+    resonance = ['operating.torque="100 lbf*in"', "damping.mesh_ratio=0.005", 'operating.speed="19600 rpm"']
+    assert any(w.startswith("face separation") for w in run_lumped(load_train(HELICAL, resonance), 12).warnings)
+    pressed = run_lumped(load_train(HELICAL, ['operating.speed="3000 rpm"', "damping.mesh_ratio=0.2"]), 12)
+    assert not any("separation" in w for w in pressed.warnings)

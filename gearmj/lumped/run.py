@@ -27,6 +27,7 @@ from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 from gearmj.sanity import check_growth, require_finite, resolution_change
 from gearmj.system import Reduction, TrainSystem, assumption_warnings, compile_system, evaluate, static_state
+from gearmj.system.contact import lowest_line_loads
 from gearmj.system.outputs import mesh_summary, pair_load_outputs
 from gearmj.system.timestep import check_rk4_stability, highest_natural_frequency, lumped_steps, table_positions
 
@@ -125,7 +126,8 @@ def run_lumped(model: GearPair | GearTrain, dof: int | None = None, method: str 
     require_finite(f"the lumped {method} run", trajectory.time, outputs)
     meshes = [(mesh.name, mesh.period, mesh.cycles) for mesh in system.meshes]
     spectra = mesh_harmonics(trajectory.time, outputs, meshes, periods, orders, steps)
-    warnings += assumption_warnings(outputs, multiplier, h, f_max)
+    warnings += assumption_warnings(outputs, multiplier, h, f_max, lowest_line_loads(system, trajectory.time,
+                                                                                    trajectory.q, trajectory.q_rate))
     extra = {"method": method, "steps_per_cycle": steps, "integrator": integrator,
              "natural_frequencies_hz": frequencies.averaged_hz.tolist()}
     if periods is not None and order_spectrum:

@@ -31,7 +31,7 @@ from gearmj.mj.events import ContactEvents
 from gearmj.mj.frames import frame_map
 from gearmj.sanity import require_finite, resolution_change
 from gearmj.system import StartState, TrainSystem, assumption_warnings, evaluate, rest_state, static_state
-from gearmj.system.contact import contact_messages, record_contact
+from gearmj.system.contact import contact_messages, lowest_line_loads, record_contact
 from gearmj.system.outputs import mesh_summary
 from gearmj.system.timestep import check_rk4_stability, highest_natural_frequency, mujoco_steps, table_positions
 
@@ -215,7 +215,8 @@ def run_mujoco(system: TrainSystem, *, phase: str = "nominal", start: StartState
     meshes = [(m.name, m.period, m.cycles) for m in system.meshes]
     spectra = mesh_harmonics(time, outputs, meshes, periods if common.period is not None else None, orders, steps)
     contact = sim.contact(time, qpos, qvel)
-    warnings = contact_messages(contact) + assumption_warnings(outputs, multiplier, h, f_max)
+    warnings = contact_messages(contact) + assumption_warnings(outputs, multiplier, h, f_max, lowest_line_loads(
+        system, time, *sim.record(time, qpos, qvel)))
     if any(m.nonlinear and m.kind == "helical" for m in system.meshes):
         warnings.append("mesh.contact: the 12-DOF helical law's contact-line slices take the contact law at every RK4 "
                         "stage; their contact changes are not event-located.")

@@ -90,6 +90,23 @@ def record_contact(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, 
     return blocks
 
 
+def _slice_record(mesh, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None) -> np.ndarray:
+    """:func:`gearmj.mesh.helical_contact.slice_record` of a 12-DOF helical mesh along a record of the system."""
+    local = q[:, list(mesh.indices)] @ mesh.selection.T
+    local_rate = q_rate[:, list(mesh.indices)] @ mesh.selection.T
+    return slice_record(mesh.slices, mesh.slice_errors, _roll(mesh, time, roll) / mesh.table_pitch, mesh.roll_speed,
+                        np.ascontiguousarray(local), np.ascontiguousarray(local_rate), 1.0)
+
+
+def lowest_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None
+                      ) -> dict[str, float]:
+    """{mesh: the smallest load per unit contact-line length (N/m) of any slice on the path along a record} of the
+    12-DOF helical meshes with the linear law: negative where part of a contact line pulls, which real teeth do not
+    (the face lifts there: mesh.contact = "unilateral" models it)."""
+    return {mesh.name: float(_slice_record(mesh, time, q, q_rate, roll)[3].min()) for mesh in system.meshes
+            if mesh.kind == "helical" and not mesh.nonlinear and mesh.slices is not None}
+
+
 def helical_contact_block(mesh, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None,
                           ) -> dict:
     """The ``contact`` JSON of a 12-DOF helical mesh with the unilateral law along a record: its one entry ``face``
@@ -97,10 +114,7 @@ def helical_contact_block(mesh, time: np.ndarray, q: np.ndarray, q_rate: np.ndar
     fraction of the line length on the path that is in contact (``time_in_contact``), the peak mesh normal load of
     an episode begun by an impact, the smallest mesh normal load (N) and ``min_line_load_n_per_m``, the smallest
     linear slice load per unit line length (negative: a slice the linear law would let pull); never event-located."""
-    local = q[:, list(mesh.indices)] @ mesh.selection.T
-    local_rate = q_rate[:, list(mesh.indices)] @ mesh.selection.T
-    record = slice_record(mesh.slices, mesh.slice_errors, _roll(mesh, time, roll) / mesh.table_pitch, mesh.roll_speed,
-                          np.ascontiguousarray(local), np.ascontiguousarray(local_rate), 1.0)
+    record = _slice_record(mesh, time, q, q_rate, roll)
     path, touching, normal = record[0], record[1], record[2]
     lifted = touching < path * (1.0 - 1e-9)
     lost, regained = ~lifted[:-1] & lifted[1:], lifted[:-1] & ~lifted[1:]

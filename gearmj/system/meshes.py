@@ -84,10 +84,11 @@ def system_mesh(train: GearTrain, mesh: MeshPart, dof: int, index: dict[str, int
         errors = helical_law_errors(train, mesh, geom, tables)
         if errors is not None:
             law |= {"error_loads": errors[0], "error_cycles": errors[1]}
-        if pair.mesh.contact != "linear":  # unilateral: the slices of the contact lines apart
+        # the slices of the contact lines apart: the unilateral law's, the linear law's check of face tension
+        law |= dict(zip(("slices", "slice_errors"), helical_slices(train, mesh, geom, tables)))
+        if pair.mesh.contact != "linear":
             law |= {"contact": MeshContact(pair.mesh.contact, contact_law(pair.mesh.contact), 0.0,
-                                           np.zeros((7, 0, 1)), geom.operating_pressure_angle),
-                    **dict(zip(("slices", "slice_errors"), helical_slices(train, mesh, geom, tables)))}
+                                           np.zeros((7, 0, 1)), geom.operating_pressure_angle)}
     else:
         cycle = mesh_cycle(pair, geom, stiffness) if cycle is None else cycle
         law = {"cycle": cycle, "helical": None,

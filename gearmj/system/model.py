@@ -89,8 +89,9 @@ class SystemMesh:
     error_cycles: int = 1           # mesh cycles after which the law repeats (the errors' period, gearmj.system.errors)
     contact: MeshContact | None = None  # the contact law (mesh.contact); None for the linear helical law
     error_loads: np.ndarray | None = None    # helical law: (error_cycles P, 2, 12) loads of eps (mesh.helical.error_loads)
-    slices: np.ndarray | None = None  # helical contact law: (P, slices, SLICE_ROW) of one cycle (mesh.helical_contact)
-    slice_errors: np.ndarray | None = None  # helical contact law: (error_cycles P, slices, 2) eps_n, eps_n' per slice
+    slices: np.ndarray | None = None  # helical law: (P, slices, SLICE_ROW) of one cycle (mesh.helical_contact; the
+    #                                   unilateral law steps with them, the linear law's runs check face tension)
+    slice_errors: np.ndarray | None = None  # helical law: (error_cycles P, slices, 2) eps_n, eps_n' per slice
 
     @property
     def nonlinear(self) -> bool:
