@@ -33,10 +33,14 @@ import scipy.linalg
 from gearmj.system import Reduction, TrainSystem
 from gearmj.system.matrices import constant_matrices, spur_node_loads
 
-#: at most this many of the caller's RK4 steps per Magnus piece (at 40 steps per period of the highest mode: h omega
-#: <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the kernel's orbit
-#: and one GMRES iteration reaches KRYLOV_TOLERANCE at every speed from 500 to 6000 rpm)
+#: at most this many of the caller's RK4 steps per fourth-order Magnus piece (at 40 steps per period of the highest
+#: mode: h omega <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the
+#: kernel's orbit and one GMRES iteration reaches KRYLOV_TOLERANCE at every speed from 500 to 6000 rpm)
 MAGNUS_STEPS = 4
+#: at most this many per sixth-order piece, used where a table cell spans more than MAGNUS_STEPS steps (low speeds):
+#: the start from 8 steps per sixth-order piece is as close as from 4 per fourth-order piece (500 rpm on the bench's
+#: set: 9.5e-5 against 1.2e-4; 16 steps: 9e-3) at half the pieces
+SIXTH_ORDER_STEPS = 8
 
 
 def linear_law(system: TrainSystem) -> bool:
@@ -74,12 +78,16 @@ def reduced_coefficients(system: TrainSystem, basis: Reduction, times: np.ndarra
     return out
 
 
-def magnus_pieces(system: TrainSystem, length: float, step: float) -> int:
-    """Pieces over ``length`` s: one per table cell of the finest mesh table, each split into pieces of at most
-    :data:`MAGNUS_STEPS` RK4 steps of ``step`` s."""
+def magnus_pieces(system: TrainSystem, length: float, step: float) -> tuple[int, int]:
+    """(pieces, order) over ``length`` s: one piece per table cell of the finest mesh table, fourth order when a
+    cell spans at most :data:`MAGNUS_STEPS` RK4 steps of ``step`` s, else each cell split into sixth-order pieces of
+    at most :data:`SIXTH_ORDER_STEPS` steps."""
     cell = min(mesh.table_pitch / mesh.nodes / abs(mesh.roll_speed) for mesh in system.meshes)
     cells = max(1, round(length / cell))
-    return cells * max(1, math.ceil(length / cells / (MAGNUS_STEPS * step) - 1e-9))
+    per_cell = length / cells / step - 1e-9
+    if per_cell <= MAGNUS_STEPS:
+        return cells, 4
+    return cells * math.ceil(per_cell / SIXTH_ORDER_STEPS), 6
 
 
 @dataclass(frozen=True)
@@ -113,10 +121,17 @@ class MagnusMap:
         return np.vstack([inner, ends[-1:]])[:, :m] * self.scale[:m]
 
 
-def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int) -> MagnusMap:
-    """The map of w over [start, start + ``length``] in the relative coordinates by ``pieces`` equal fourth-order
-    Magnus steps (module docstring). The coefficients are read at the piece ends and taken linear in between (exact
-    inside a table cell), so Omega = h (A_0 + A_1) / 2 + h^2 / 12 [A_1 - A_0, A_0]."""
+def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int, order: int = 4
+               ) -> MagnusMap:
+    """The map of w over [start, start + ``length``] in the relative coordinates by ``pieces`` equal Magnus steps
+    of fourth or sixth ``order`` (module docstring). The coefficients are read at the piece ends and taken linear in
+    between (exact inside a table cell): with a_1 = h (A_0 + A_1) / 2 and a_2 = h (A_1 - A_0),
+
+        order 4:  Omega = a_1 - [a_1, a_2] / 12,
+        order 6:  C_1 = [a_1, a_2],  C_2 = -[a_1, C_1] / 60,  Omega = a_1 + [C_1 - 20 a_1, a_2 + C_2] / 240
+
+    (Blanes, Casas & Ros 2000, their sixth-order scheme on three Gauss points, whose third moment vanishes for
+    linear coefficients; tests/test_planetary_symmetry.py measures both orders)."""
     h = length / pieces
     ends = reduced_coefficients(system, basis, start + h * np.arange(pieces + 1))
     scale = _balance(ends[0])
@@ -126,16 +141,32 @@ def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: floa
     ends = ends.astype(np.float32)
     first = ends[:-1]
     change = ends[1:] - first
-    omega = change @ first  # in place from here: fresh temporaries of ~1 MB fault their pages in on every call
-    omega -= first @ change
-    omega *= h * h / 12.0
-    change *= 0.5 * h
-    omega += change
-    np.multiply(first, h, out=change)
-    omega += change
+    change *= h                                   # a_2
+    mean = first * h
+    mean += 0.5 * change                          # a_1
+    # in place from here: fresh temporaries of ~1 MB fault their pages in on every call
+    commutator = _commutator(mean, change)        # C_1
+    if order == 4:
+        commutator *= -1.0 / 12.0
+        omega = commutator
+    else:
+        inner = _commutator(mean, commutator)     # -60 C_2
+        inner *= -1.0 / 60.0
+        inner += change                           # a_2 + C_2
+        commutator -= 20.0 * mean                 # C_1 - 20 a_1
+        omega = _commutator(commutator, inner)
+        omega *= 1.0 / 240.0
+    omega += mean
     steps = _exponentials(omega)
     total = _product(steps).astype(float) * scale[:, None] / scale[None, :]
     return MagnusMap(total[:-1, :-1], total[:-1, -1], steps, ends, scale, length)
+
+
+def _commutator(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """[a, b] = a b - b a of every pair of the stacks."""
+    out = a @ b
+    out -= b @ a
+    return out
 
 
 def _balance(matrix: np.ndarray) -> np.ndarray:

@@ -153,7 +153,7 @@ def steady_state(system: TrainSystem, steps: int, integrator: str = "rk4", perio
 
         symmetry = cyclic_symmetry(system)
         if symmetry is not None and symmetry.step and steps % symmetry.planets == 0:
-            return cyclic_orbit(system, steps, symmetry)
+            return cyclic_orbit(system, steps, symmetry, basis=basis)
     from gearmj.lumped.kernel import kernel_system
 
     return periodic_orbit(kernel_system(system), basis, steps, system.period.period, integrator, system.period.repeats)

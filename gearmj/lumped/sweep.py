@@ -188,14 +188,20 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
             build = scaled_train(first, values[0])
         if method == "shooting" and dense(first, basis):
             scaled = scaled_periodic(first, values[0])
+    shared = axis == "speed" and bool(train.planetary)  # the sets' reduction does not depend on speed (see below)
     from tqdm import tqdm
 
     rows: dict = {}
     multipliers, messages, separation = [], [], []
     for value in tqdm(values, disable=not progress, desc=f"{method} sweep", unit="pt"):
-        result = run_lumped(train, dof, method, cycles, steps_per_cycle, orders, system=build(value),
+        system = build(value)
+        if shared and basis is None:
+            # the relative coordinates of a train with planetary sets are the same at every speed (the rigid
+            # rotation scales with it, and the kernel's hold of it depends on its direction only)
+            basis = reduction(system)
+        result = run_lumped(train, dof, method, cycles, steps_per_cycle, orders, system=system,
                             frequencies=frequencies, periodic=None if scaled is None else scaled(value),
-                            basis=None if scaled is None else basis, order_spectrum=False)
+                            basis=basis if scaled is not None or shared else None, order_spectrum=False)
         for mesh, spectra in result.mesh_complex_harmonics().items():
             for name, harmonic in spectra.items():
                 rows.setdefault(mesh, {}).setdefault(name, []).append(harmonic)

@@ -39,11 +39,11 @@ from gearmj.blas import single_blas_thread
 from gearmj.lumped.integrate import Trajectory
 from gearmj.lumped.kernel import kernel_system, propagate
 from gearmj.lumped.magnus import MagnusMap, linear_law, magnus_map, magnus_pieces
-from gearmj.lumped.orbit import state_basis
+from gearmj.lumped.orbit import block_diag, state_basis
 from gearmj.lumped.shooting import SteadyState
 from gearmj.planetary.lumped import CENTRAL
-from gearmj.planetary.phasing import mesh_lags
-from gearmj.system import TrainSystem, reduction
+from gearmj.planetary.phasing import sun_phases
+from gearmj.system import Reduction, TrainSystem, reduction
 
 
 @dataclass(frozen=True)
@@ -78,7 +78,8 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
             source, target = (index[f"{part.name}_planet{(n + k) % count + 1}_{kind}"] for k in (0, 1))
             turn[source, source] = 0.0
             turn[target, source] = 1.0
-    gamma = mesh_lags(part.geometry)[0][1] if count > 1 else 0.0
+    geometry = part.geometry
+    gamma = sun_phases(geometry.sun_mesh.pinion.teeth, geometry.planet_angles)[1] if count > 1 else 0.0
     # a set running backwards (driven at the carrier or the ring) meets the same lags in the opposite time order:
     # x(t + gamma T) = S^-1 x(t)
     return CyclicSymmetry(turn, count, round(part.direction * gamma * count) % count)
@@ -94,25 +95,26 @@ KRYLOV_TOLERANCE, KRYLOV_ITERATIONS = 1e-8, 12
 
 
 @single_blas_thread
-def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | None = None, preconditioned: bool = True
-                 ) -> SteadyState:
+def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | None = None, preconditioned: bool = True,
+                 basis: Reduction | None = None) -> SteadyState:
     """The periodic response over one period at ``steps`` RK4 steps (+ 1 states, physical coordinates), by shooting
     with the cyclic symmetry (module docstring); ``steps`` a multiple of N.
 
     ``preconditioned`` and :func:`magnus_applies`: the Magnus start and correction (GMRES on kernel runs when the
     correction is large), the multipliers complete, the Magnus map's; else (or when GMRES stalls) the exact
     homogeneous columns of the kernel's map, the multipliers complete for sequential phasing and those of the
-    symmetric subspace in phase."""
+    symmetric subspace in phase. ``basis``: the system's ready reduction (of a system that differs from it only in
+    speed: see :func:`gearmj.lumped.orbit.steady_state`)."""
     symmetry = cyclic_symmetry(system) if symmetry is None else symmetry
     if symmetry is None:
         raise ValueError("the system has no cyclic symmetry (one planetary set, equally spaced planets)")
     count = symmetry.planets
     if steps % count:
         raise ValueError(f"steps = {steps} must be a multiple of the {count} planets")
-    basis = reduction(system)
+    basis = reduction(system) if basis is None else basis
     kernel = kernel_system(system, basis=basis)
     expand, project = state_basis(basis)
-    state_turn = scipy.linalg.block_diag(symmetry.turn, symmetry.turn)
+    state_turn = block_diag(symmetry.turn, symmetry.turn)
     h = system.period.period / steps
     turn_r = project @ state_turn @ expand
     if symmetry.step == 0:   # in phase: x(t) = S x(t), shoot over T in the symmetric subspace
@@ -125,7 +127,7 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
     shot, magnus = None, None
     if preconditioned and magnus_applies(system, basis):
         length = problem.steps * h
-        magnus = magnus_map(system, basis, 0.0, length, magnus_pieces(system, length, h))
+        magnus = magnus_map(system, basis, 0.0, length, *magnus_pieces(system, length, h))
         shot = _preconditioned_orbit(kernel, problem, magnus, np.eye(len(turn_r)) if fixed is None else fixed,
                                      expand)
     shot = shot or _exact_orbit(kernel, problem)
