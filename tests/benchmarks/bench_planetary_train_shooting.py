@@ -7,15 +7,21 @@ here with the train's frame terms and the rigid-rotation hold), 24 sun speeds, m
 time integration stops when the last period's spectrum changes by less than 1e-4 / 30 between two periods five
 cycles apart (bench_shooting's rule). Better starts of the time integration: the quasi-static periodic state at
 t = 0 (K(0)^-1 F(0), at rest about the nominal motion), and the previous speed's periodic state (a sweep's
-continuation). Prints the times, the ratios and every method's error against shooting at half the step.
+continuation, the fastest baseline). The engine row is the sweep's path: ``steady_state`` with the reduction of the
+first speed shared by all (as :func:`gearmj.lumped.sweep.sweep` does for a set), its first computation timed. Prints
+the times, the ratios (overall and per band of speeds, with the load average) and every method's error against
+shooting at half the step.
 
-    python tests/benchmarks/bench_planetary_train_shooting.py [--speeds 24] [--rpm 500:6000]
+    python tests/benchmarks/bench_planetary_train_shooting.py [--speeds 24] [--rpm 500:6000] [--quick]
+
+``--quick`` leaves out the slow full-period rows (kernel and dense shooting) and the two slower baselines.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time
 import warnings
@@ -27,7 +33,7 @@ from gearmj.analysis.spectra import mesh_order_amplitudes
 from gearmj.lumped.kernel import kernel_system, propagate
 from gearmj.lumped.assembly import periodic_system
 from gearmj.lumped.integrate import Trajectory
-from gearmj.lumped.orbit import periodic_orbit
+from gearmj.lumped.orbit import periodic_orbit, steady_state
 from gearmj.lumped.shooting import periodic_steady_state
 from gearmj.lumped.symmetry import cyclic_orbit
 from gearmj.lumped.sweep import train_builder
@@ -54,9 +60,10 @@ def relative_error(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.max(np.abs(a - b).max(axis=1) / np.abs(b).max(axis=1)))
 
 
-def by_shooting(system, steps: int, how: str = "kernel"):
-    """Shooting over the period by the compiled kernel (the engine's path for trains), its dense periodic form, or
-    with the cyclic symmetry."""
+def by_shooting(system, steps: int, how: str = "kernel", basis=None):
+    """Shooting over the period by the compiled kernel (the engine's path for trains without symmetry), its dense
+    periodic form, with the cyclic symmetry by exact columns, or the engine's path (``steady_state``: the cyclic
+    symmetry with the Magnus start and correction) with a ready reduction ``basis``."""
     if how == "dense":
         steady = periodic_steady_state(periodic_system(system), steps)
         expansion = reduction(system).expansion
@@ -64,7 +71,7 @@ def by_shooting(system, steps: int, how: str = "kernel"):
                                 steady.trajectory.q_rate @ expansion.T)
     else:
         orbit = {"symmetric": lambda: cyclic_orbit(system, steps, preconditioned=False),
-                 "krylov": lambda: cyclic_orbit(system, steps)}.get(how)
+                 "krylov": lambda: steady_state(system, steps, basis=basis)}.get(how)
         trajectory = (orbit() if orbit else full_orbit(system, steps)).trajectory
     return spectra(system, trajectory.q[:-1], trajectory.q_rate[:-1]), trajectory
 
@@ -105,54 +112,69 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--speeds", type=int, default=24)
     parser.add_argument("--rpm", default="500:6000", help="sun speed range, rpm")
+    parser.add_argument("--quick", action="store_true", help="the engine row against the fastest baseline only")
     args = parser.parse_args()
     low, high = (float(v) for v in args.rpm.split(":"))
     train = load_train(ROOT / "models" / "planetary_set.toml", SEQUENTIAL)
     build = train_builder(train, "speed")
-    systems = [build(rpm * math.pi / 30) for rpm in np.linspace(low, high, args.speeds)]
+    speeds = np.linspace(low, high, args.speeds)
+    systems = [build(rpm * math.pi / 30) for rpm in speeds]
     f_max = highest_natural_frequency(systems[0])
     count = train.planetary["stage"].planets * systems[0].meshes[0].cycle.positions
     steps = [count * math.ceil(STEPS_PER_NATURAL_PERIOD * f_max * s.period.period / count) for s in systems]
     by_shooting(systems[0], steps[0], "symmetric"), by_transient(systems[0], steps[0], static_state(systems[0]), 10)
-    by_shooting(systems[0], steps[0], "dense")
-    times = dict.fromkeys(("shooting", "dense", "symmetric", "krylov", "static", "quasi-static", "previous"), 0.0)
-    results = {key: [] for key in times}
-    cycles = {key: [] for key in ("static", "quasi-static", "previous")}
-    previous_start = None
+    by_shooting(systems[0], steps[0], "krylov", reduction(systems[0]))
+    methods = ("krylov", "previous") if args.quick else (
+        "shooting", "dense", "symmetric", "krylov", "static", "quasi-static", "previous")
+    if not args.quick:
+        by_shooting(systems[0], steps[0], "dense")
+    times = {key: np.zeros(len(systems)) for key in methods}
+    results = {key: [] for key in methods}
+    cycles = {key: [] for key in ("static", "quasi-static", "previous") if key in methods}
+    previous_start, basis, loads = None, None, []
     for index, (system, count) in enumerate(zip(systems, steps)):
-        order = list(times) if index % 2 == 0 else list(times)[::-1]
+        order = list(methods) if index % 2 == 0 else list(methods)[::-1]
         for method in order:
             begin = time.perf_counter()
-            if method in ("shooting", "dense", "symmetric", "krylov"):
-                spectrum, trajectory = by_shooting(system, count, {"shooting": "kernel"}.get(method, method))
-                if method == "shooting":
-                    orbit = trajectory
+            if method == "krylov":
+                basis = reduction(system) if basis is None else basis   # the sweep's shared reduction
+                spectrum, orbit = by_shooting(system, count, method, basis)
+            elif method in ("shooting", "dense", "symmetric"):
+                spectrum, _ = by_shooting(system, count, method)
             else:
                 start = {"static": static_state(system), "quasi-static": quasi_static_start(system),
                          "previous": previous_start or static_state(system)}[method]
                 spectrum, used = by_transient(system, count, start)
                 cycles[method].append(used)
-            times[method] += time.perf_counter() - begin
+            times[method][index] = time.perf_counter() - begin
             results[method].append(spectrum)
         previous_start = StartState(orbit.q[0], orbit.q_rate[0])
+        loads.append(os.getloadavg()[0])
     refined = [by_shooting(s, 2 * n)[0] for s, n in zip(systems, steps)]
-    errors = {key: max(relative_error(a, b) for a, b in zip(values, refined)) for key, values in results.items()}
+    errors = {key: [relative_error(a, b) for a, b in zip(values, refined)] for key, values in results.items()}
     print(f"four-planet set 29/25/79 through the train path, {args.speeds} sun speeds {low:g}-{high:g} rpm, "
           f"{systems[0].size} coordinates, orders 1-{ORDERS} of {', '.join(OUTPUTS)}")
     print(f"RK4: {STEPS_PER_NATURAL_PERIOD} steps per period of the highest natural frequency {f_max:.0f} Hz "
           f"({min(steps)}-{max(steps)} steps per mesh cycle)")
     labels = {"shooting": "shooting (full period, kernel)", "dense": "shooting (full period, dense form)",
-              "symmetric": "shooting (cyclic symmetry, T/N)",
-              "krylov": "same, Magnus start + correction (engine)",
+              "symmetric": "shooting (cyclic symmetry, T/N, exact columns)",
+              "krylov": "engine: T/N, Magnus start + correction",
               "static": "time integration from the static state", "quasi-static": "time from the quasi-static state",
               "previous": "time from the previous speed's orbit"}
-    for key, label in labels.items():
+    for key in methods:
         extra = f"  cycles median {np.median(cycles[key]):.0f}, max {max(cycles[key])}" if key in cycles else ""
-        print(f"  {label:42s} {times[key]:7.3f} s   error {errors[key]:.2e}{extra}")
-    for base in ("static", "quasi-static", "previous"):
-        print(f"ratio time ({base}) / shooting: kernel {times[base] / times['shooting']:.1f}x, dense "
-              f"{times[base] / times['dense']:.1f}x, cyclic symmetry {times[base] / times['symmetric']:.1f}x, "
-              f"Magnus {times[base] / times['krylov']:.1f}x")
+        print(f"  {labels[key]:48s} {times[key].sum():7.3f} s   error {max(errors[key]):.2e}{extra}")
+    for base in cycles:
+        rows = ", ".join(f"{m} {times[base].sum() / times[m].sum():.1f}x" for m in methods if m not in cycles)
+        print(f"ratio time ({base}) / shooting: {rows}   (load {min(loads):.1f}-{max(loads):.1f})")
+    print("per band (fastest baseline / engine, errors engine / baseline, load):")
+    for band in np.array_split(np.arange(len(systems)), 3):
+        ratio = times["previous"][band].sum() / times["krylov"][band].sum()
+        print(f"  {speeds[band[0]]:5.0f}-{speeds[band[-1]]:5.0f} rpm: {ratio:6.1f}x  "
+              f"({times['krylov'][band].sum() / len(band) * 1e3:.1f} ms vs "
+              f"{times['previous'][band].sum() / len(band) * 1e3:.0f} ms per speed)  errors "
+              f"{max(errors['krylov'][i] for i in band):.2e} / {max(errors['previous'][i] for i in band):.2e}  "
+              f"load {min(loads[i] for i in band):.1f}-{max(loads[i] for i in band):.1f}")
 
 
 if __name__ == "__main__":
