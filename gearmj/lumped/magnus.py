@@ -42,11 +42,6 @@ MAGNUS_STEPS = 4
 #: set: 9.5e-5 against 1.2e-4; 16 steps: 9e-3) at half the pieces
 SIXTH_ORDER_STEPS = 8
 
-#: largest 1-norm of a scaled exponent for the degree-8 Taylor polynomial: truncation 0.6^9 / 9! = 2.8e-8 relative,
-#: below single precision's 6e-8 (a fourth-order piece of 4 steps at 40 per highest period, 1-norm ~0.5 balanced,
-#: then needs no squaring)
-TAYLOR_NORM = 0.6
-
 
 def linear_law(system: TrainSystem) -> bool:
     """The system's loads are affine in the state with spur tables (no contact law, no helical matrices): the
@@ -183,11 +178,11 @@ def _balance(matrix: np.ndarray) -> np.ndarray:
 
 def _exponentials(omega: np.ndarray) -> np.ndarray:
     """exp of every matrix of the stack (k, m, m): Taylor to degree 8 in Paterson-Stockmeyer form after scaling to
-    a 1-norm <= :data:`TAYLOR_NORM`, then squaring. Entries below 1e-12 of the largest are dropped: their powers
-    would be subnormal single-precision numbers, which make the products several times slower."""
+    a 1-norm <= 1/2 (truncation 0.5^9 / 9! = 5e-9 relative), then squaring. Entries below 1e-12 of the largest are
+    dropped: their powers would be subnormal single-precision numbers, which make the products several times slower."""
     omega[np.abs(omega) < 1e-12 * np.abs(omega).max()] = 0.0  # no subnormals (``omega`` is overwritten)
     norm = float(np.abs(omega).sum(axis=1).max())
-    squarings = max(0, math.ceil(math.log2(norm / TAYLOR_NORM))) if norm > TAYLOR_NORM else 0
+    squarings = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
     a = omega
     a *= 2.0 ** -squarings
     diagonal = np.arange(a.shape[-1])
