@@ -72,11 +72,13 @@ def test_preconditioned_shooting_lands_on_the_kernel_orbit(overrides, monkeypatc
     assert np.abs(fallback.trajectory.q - exact.trajectory.q).max() < 1e-12 * np.abs(exact.trajectory.q).max()
 
 
-def test_magnus_map_converges_at_fourth_order():
+@pytest.mark.parametrize("order, pieces", [(4, (16, 32, 64)), (6, (16, 32))])
+def test_magnus_map_converges_at_its_order(order, pieces):
     """Numerics against theory: with the pieces on the table cells (coefficients linear in time inside a piece)
-    the fourth-order Magnus map's error falls as h^4 when the pieces are halved -- measured against the kernel's RK4
-    columns at a quarter of the step (their own error ~1e-9 here), error ratios 16 +- 40 %; and the single-precision
-    exponentials agree with scipy's expm to 3e-5 (1e-12 in double precision)."""
+    the Magnus map's error falls as h^order when the pieces are halved -- measured against the kernel's RK4
+    columns at a quarter of the step (their own error ~1e-9 here), error ratios 2^order +- 40 % (measured: fourth
+    order 17.7 and 16.2, sixth order 72.8; the sixth order reaches the single-precision floor, 6e-6 of |Phi|, at 32
+    pieces, so only one ratio is taken)."""
     system = compile_system(load_train(MODELS / "planetary_set.toml", SEQUENTIAL))
     basis = reduction(system)
     length = system.period.period / 4
@@ -84,10 +86,15 @@ def test_magnus_map_converges_at_fourth_order():
     expand, project = state_basis(basis)
     steps = 64 * 16
     reference = project @ _columns(kernel, expand, steps, length / steps)[:, :-1]
-    errors = [np.abs(magnus_map(system, basis, 0.0, length, pieces).jacobian - reference).max()
-              for pieces in (16, 32, 64)]
-    ratios = [errors[0] / errors[1], errors[1] / errors[2]]
-    assert all(16 * 0.6 < r < 16 * 1.4 for r in ratios), (errors, ratios)
+    errors = [np.abs(magnus_map(system, basis, 0.0, length, count, order).jacobian - reference).max()
+              for count in pieces]
+    ratios = [a / b for a, b in zip(errors, errors[1:])]
+    assert all(2**order * 0.6 < r < 2**order * 1.4 for r in ratios), (errors, ratios)
+
+
+def test_stacked_exponentials_match_expm():
+    """Numerics against a second method: the single-precision exponentials agree with scipy's expm to 3e-5 (1e-12
+    in double precision)."""
     rng = np.random.default_rng(5)
     stack = rng.standard_normal((3, 12, 12)) * np.array([0.1, 1.0, 3.0])[:, None, None]
     for dtype, tolerance in ((np.float64, 1e-12), (np.float32, 3e-5)):  # one scaling for the stack: 7 squarings here

@@ -37,10 +37,11 @@ from gearmj.system.matrices import constant_matrices, spur_node_loads
 #: mode: h omega <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the
 #: kernel's orbit and one GMRES iteration reaches KRYLOV_TOLERANCE at every speed from 500 to 6000 rpm)
 MAGNUS_STEPS = 4
-#: at most this many per sixth-order piece, used where a table cell spans more than MAGNUS_STEPS steps (low speeds):
-#: the start from 8 steps per sixth-order piece is as close as from 4 per fourth-order piece (500 rpm on the bench's
-#: set: 9.5e-5 against 1.2e-4; 16 steps: 9e-3) at half the pieces
-SIXTH_ORDER_STEPS = 8
+#: largest h omega_max of a sixth-order piece (two fourth-order pieces of one table cell joined, see
+#: :func:`interval_map`): on the bench's four-planet set at 500 rpm (h omega = 1.19) the start is then 9.5e-5 from the
+#: kernel's orbit against 1.2e-4 from the fourth-order pieces; at h omega = 1.59 (tests' set at 512 steps) 1.3e-3
+#: against 7.5e-4
+SIXTH_ORDER_REACH = 1.25
 
 
 def linear_law(system: TrainSystem) -> bool:
@@ -79,15 +80,11 @@ def reduced_coefficients(system: TrainSystem, basis: Reduction, times: np.ndarra
 
 
 def magnus_pieces(system: TrainSystem, length: float, step: float) -> tuple[int, int]:
-    """(pieces, order) over ``length`` s: one piece per table cell of the finest mesh table, fourth order when a
-    cell spans at most :data:`MAGNUS_STEPS` RK4 steps of ``step`` s, else each cell split into sixth-order pieces of
-    at most :data:`SIXTH_ORDER_STEPS` steps."""
+    """(pieces, cells) over ``length`` s: the table cells of the finest mesh table, each split into pieces of at
+    most :data:`MAGNUS_STEPS` RK4 steps of ``step`` s."""
     cell = min(mesh.table_pitch / mesh.nodes / abs(mesh.roll_speed) for mesh in system.meshes)
     cells = max(1, round(length / cell))
-    per_cell = length / cells / step - 1e-9
-    if per_cell <= MAGNUS_STEPS:
-        return cells, 4
-    return cells * math.ceil(per_cell / SIXTH_ORDER_STEPS), 6
+    return cells * max(1, math.ceil(length / cells / (MAGNUS_STEPS * step) - 1e-9)), cells
 
 
 @dataclass(frozen=True)
@@ -121,19 +118,38 @@ class MagnusMap:
         return np.vstack([inner, ends[-1:]])[:, :m] * self.scale[:m]
 
 
+def interval_map(system: TrainSystem, basis: Reduction, length: float, step: float) -> MagnusMap:
+    """The map of w over [0, ``length``] for the caller's RK4 ``step``: fourth-order pieces of
+    :func:`magnus_pieces`, or where they pair up inside the table cells and a pair spans h omega_max <=
+    :data:`SIXTH_ORDER_REACH` (low speeds: a cell spans many steps), sixth-order pieces on the pairs -- half the
+    exponentials at the same accuracy. omega_max is the spectral radius of A(0)."""
+    pieces, cells = magnus_pieces(system, length, step)
+    h = length / pieces
+    ends = reduced_coefficients(system, basis, h * np.arange(pieces + 1))
+    if (pieces // cells) % 2 == 0:
+        rate = np.abs(np.linalg.eigvals(ends[0, :-1, :-1])).max()
+        if 2 * h * rate <= SIXTH_ORDER_REACH:
+            return _map(ends[::2], length, 6)
+    return _map(ends, length, 4)
+
+
 def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int, order: int = 4
                ) -> MagnusMap:
     """The map of w over [start, start + ``length``] in the relative coordinates by ``pieces`` equal Magnus steps
-    of fourth or sixth ``order`` (module docstring). The coefficients are read at the piece ends and taken linear in
-    between (exact inside a table cell): with a_1 = h (A_0 + A_1) / 2 and a_2 = h (A_1 - A_0),
+    of fourth or sixth ``order`` (module docstring)."""
+    return _map(reduced_coefficients(system, basis, start + length / pieces * np.arange(pieces + 1)), length, order)
+
+
+def _map(ends: np.ndarray, length: float, order: int) -> MagnusMap:
+    """The map from the augmented coefficients ``ends`` (overwritten) at the ends of equal pieces over ``length`` s,
+    taken linear in between (exact inside a table cell): with a_1 = h (A_0 + A_1) / 2 and a_2 = h (A_1 - A_0),
 
         order 4:  Omega = a_1 - [a_1, a_2] / 12,
         order 6:  C_1 = [a_1, a_2],  C_2 = -[a_1, C_1] / 60,  Omega = a_1 + [C_1 - 20 a_1, a_2 + C_2] / 240
 
     (Blanes, Casas & Ros 2000, their sixth-order scheme on three Gauss points, whose third moment vanishes for
     linear coefficients; tests/test_planetary_symmetry.py measures both orders)."""
-    h = length / pieces
-    ends = reduced_coefficients(system, basis, start + h * np.arange(pieces + 1))
+    h = length / (len(ends) - 1)
     scale = _balance(ends[0])
     # single precision from here: the map only preconditions (GMRES removes its 1e-6), and the stacked 41 x 41
     # products run 4-5x faster
@@ -141,22 +157,26 @@ def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: floa
     ends = ends.astype(np.float32)
     first = ends[:-1]
     change = ends[1:] - first
-    change *= h                                   # a_2
-    mean = first * h
-    mean += 0.5 * change                          # a_1
-    # in place from here: fresh temporaries of ~1 MB fault their pages in on every call
-    commutator = _commutator(mean, change)        # C_1
-    if order == 4:
-        commutator *= -1.0 / 12.0
-        omega = commutator
+    if order == 4:  # in place: fresh temporaries of ~1 MB fault their pages in on every call
+        omega = change @ first
+        omega -= first @ change
+        omega *= h * h / 12.0
+        change *= 0.5 * h
+        omega += change
+        np.multiply(first, h, out=change)
+        omega += change
     else:
+        change *= h                               # a_2
+        mean = first * h
+        mean += 0.5 * change                      # a_1
+        commutator = _commutator(mean, change)    # C_1
         inner = _commutator(mean, commutator)     # -60 C_2
         inner *= -1.0 / 60.0
         inner += change                           # a_2 + C_2
         commutator -= 20.0 * mean                 # C_1 - 20 a_1
         omega = _commutator(commutator, inner)
         omega *= 1.0 / 240.0
-    omega += mean
+        omega += mean
     steps = _exponentials(omega)
     total = _product(steps).astype(float) * scale[:, None] / scale[None, :]
     return MagnusMap(total[:-1, :-1], total[:-1, -1], steps, ends, scale, length)

@@ -38,7 +38,7 @@ import scipy.linalg
 from gearmj.blas import single_blas_thread
 from gearmj.lumped.integrate import Trajectory
 from gearmj.lumped.kernel import kernel_system, propagate
-from gearmj.lumped.magnus import MagnusMap, linear_law, magnus_map, magnus_pieces
+from gearmj.lumped.magnus import MagnusMap, interval_map, linear_law
 from gearmj.lumped.orbit import block_diag, state_basis
 from gearmj.lumped.shooting import SteadyState
 from gearmj.planetary.lumped import CENTRAL
@@ -126,8 +126,7 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
         problem = _Boundary(expand, project, power, steps // count, h)
     shot, magnus = None, None
     if preconditioned and magnus_applies(system, basis):
-        length = problem.steps * h
-        magnus = magnus_map(system, basis, 0.0, length, *magnus_pieces(system, length, h))
+        magnus = interval_map(system, basis, problem.steps * h, h)
         shot = _preconditioned_orbit(kernel, problem, magnus, np.eye(len(turn_r)) if fixed is None else fixed,
                                      expand)
     shot = shot or _exact_orbit(kernel, problem)
