@@ -104,7 +104,7 @@ class MagnusMap:
         piece: the piece maps at the ends, cubic Hermite interpolation with w' = A w in between (error about
         (h omega)^4 / 384 of the fastest content)."""
         m = len(start)
-        y = np.zeros((len(self.rates), m + 1), dtype=np.float32)
+        y = np.zeros((len(self.rates), m + 1), dtype=self.pieces.dtype)
         y[0, :m] = start / self.scale[:m]
         for k, piece in enumerate(self.pieces):
             y[k + 1] = piece @ y[k]
@@ -118,19 +118,21 @@ class MagnusMap:
         return np.vstack([inner, ends[-1:]])[:, :m] * self.scale[:m]
 
 
-def interval_map(system: TrainSystem, basis: Reduction, length: float, step: float) -> MagnusMap:
+def interval_map(system: TrainSystem, basis: Reduction, length: float, step: float, precision=np.float32
+                 ) -> MagnusMap:
     """The map of w over [0, ``length``] for the caller's RK4 ``step``: fourth-order pieces of
     :func:`magnus_pieces`, or where they pair up inside the table cells and a pair spans h omega_max <=
     :data:`SIXTH_ORDER_REACH` (low speeds: a cell spans many steps), sixth-order pieces on the pairs -- half the
-    exponentials at the same accuracy. omega_max is the spectral radius of A(0)."""
+    exponentials at the same accuracy. omega_max is the spectral radius of A(0). ``precision``: the floating type of
+    the exponentials and products (:func:`_map`)."""
     pieces, cells = magnus_pieces(system, length, step)
     h = length / pieces
     ends = reduced_coefficients(system, basis, h * np.arange(pieces + 1))
     if (pieces // cells) % 2 == 0:
         rate = np.abs(np.linalg.eigvals(ends[0, :-1, :-1])).max()
         if 2 * h * rate <= SIXTH_ORDER_REACH:
-            return _map(ends[::2], length, 6)
-    return _map(ends, length, 4)
+            return _map(ends[::2], length, 6, precision)
+    return _map(ends, length, 4, precision)
 
 
 def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int, order: int = 4
@@ -140,7 +142,7 @@ def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: floa
     return _map(reduced_coefficients(system, basis, start + length / pieces * np.arange(pieces + 1)), length, order)
 
 
-def _map(ends: np.ndarray, length: float, order: int) -> MagnusMap:
+def _map(ends: np.ndarray, length: float, order: int, precision=np.float32) -> MagnusMap:
     """The map from the augmented coefficients ``ends`` (overwritten) at the ends of equal pieces over ``length`` s,
     taken linear in between (exact inside a table cell): with a_1 = h (A_0 + A_1) / 2 and a_2 = h (A_1 - A_0),
 
@@ -148,13 +150,15 @@ def _map(ends: np.ndarray, length: float, order: int) -> MagnusMap:
         order 6:  C_1 = [a_1, a_2],  C_2 = -[a_1, C_1] / 60,  Omega = a_1 + [C_1 - 20 a_1, a_2 + C_2] / 240
 
     (Blanes, Casas & Ros 2000, their sixth-order scheme on three Gauss points, whose third moment vanishes for
-    linear coefficients; tests/test_planetary_symmetry.py measures both orders)."""
+    linear coefficients; tests/test_planetary_symmetry.py measures both orders).
+
+    ``precision``: single precision (the default) runs the stacked 41 x 41 products 4-5x faster and leaves ~5e-6 of
+    |Phi| (the multipliers within ~1e-5), enough to precondition; double precision leaves the truncation only (the
+    bundled in-phase set's spectral radius within 2e-8 of RK4's at its step)."""
     h = length / (len(ends) - 1)
     scale = _balance(ends[0])
-    # single precision from here: the map only preconditions (GMRES removes its 1e-6), and the stacked 41 x 41
-    # products run 4-5x faster
     ends *= scale[None, None, :] / scale[None, :, None]
-    ends = ends.astype(np.float32)
+    ends = ends.astype(precision)
     first = ends[:-1]
     change = ends[1:] - first
     if order == 4:  # in place: fresh temporaries of ~1 MB fault their pages in on every call

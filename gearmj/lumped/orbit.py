@@ -148,11 +148,14 @@ def steady_state(system: TrainSystem, steps: int, integrator: str = "rk4", perio
         steady = periodic_steady_state(periodic, steps, integrator)
         return SteadyState(_physical(steady.trajectory, basis), steady.multipliers)
     if system.planetary and integrator == "rk4" and system.period.repeats == 1:
-        # a sequentially phased set (no errors repeating over a longer period): shoot over T / N (gearmj.lumped.symmetry)
-        from gearmj.lumped.symmetry import cyclic_orbit, cyclic_symmetry
+        # an equally spaced set: a sequentially phased one shot over T / N, one in phase in its symmetric subspace;
+        # other sets with a linear law over T by the same Magnus start and correction (gearmj.lumped.symmetry)
+        from gearmj.lumped.symmetry import cyclic_orbit, cyclic_symmetry, magnus_applies, whole_period
 
-        symmetry = cyclic_symmetry(system)
-        if symmetry is not None and symmetry.step and steps % symmetry.planets == 0:
+        symmetry, linear = cyclic_symmetry(system), magnus_applies(system, basis)
+        if symmetry is None or steps % symmetry.planets:
+            symmetry = whole_period(system) if linear else None
+        if symmetry is not None and (symmetry.step or linear):
             return cyclic_orbit(system, steps, symmetry, basis=basis)
     from gearmj.lumped.kernel import kernel_system
 

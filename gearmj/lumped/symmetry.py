@@ -85,6 +85,12 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
     return CyclicSymmetry(turn, count, round(part.direction * gamma * count) % count)
 
 
+def whole_period(system: TrainSystem) -> CyclicSymmetry:
+    """The trivial symmetry (N = 1, S = I: x(t + T) = x(t)) with which :func:`cyclic_orbit` shoots a system without
+    cyclic symmetry over the whole period by the same Magnus start and correction."""
+    return CyclicSymmetry(np.eye(system.size), 1, 0)
+
+
 #: largest chord correction |a_1 - a_0| / |a_0| carried by the Magnus pieces instead of kernel runs (its own error is
 #: about the preconditioner's error times the correction; bench_planetary_train_shooting's set, 500-6000 rpm:
 #: corrections 1.5e-5 - 3.3e-4, the orbit then within 2e-9 (q) and 1e-7 (q') of the kernel's fixed point)
@@ -117,20 +123,21 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
     state_turn = block_diag(symmetry.turn, symmetry.turn)
     h = system.period.period / steps
     turn_r = project @ state_turn @ expand
-    if symmetry.step == 0:   # in phase: x(t) = S x(t), shoot over T in the symmetric subspace
+    if symmetry.step == 0 and count > 1:   # in phase: x(t) = S x(t), shoot over T in the symmetric subspace
         fixed = scipy.linalg.null_space(turn_r - np.eye(len(turn_r)), rcond=1e-10)
         problem = _Boundary(expand @ fixed, fixed.T @ project, np.eye(fixed.shape[1]), steps, h)
-    else:                    # sequential: x(t + T/N) = S^j x(t), shoot over T/N
+    else:  # sequential: x(t + T/N) = S^j x(t), shoot over T/N (the whole period for N = 1)
         j = pow(symmetry.step, -1, count)
         fixed, power = None, np.linalg.matrix_power(turn_r, j)
         problem = _Boundary(expand, project, power, steps // count, h)
     shot, magnus = None, None
     if preconditioned and magnus_applies(system, basis):
-        magnus = interval_map(system, basis, problem.steps * h, h)
+        # in phase and N = 1 the map's multipliers replace the exact columns' of the whole period: double precision
+        magnus = interval_map(system, basis, problem.steps * h, h, np.float64 if symmetry.step == 0 else np.float32)
         shot = _preconditioned_orbit(kernel, problem, magnus, np.eye(len(turn_r)) if fixed is None else fixed,
                                      expand)
     shot = shot or _exact_orbit(kernel, problem)
-    if symmetry.step == 0:  # the Magnus map over T is that of the whole set: complete multipliers
+    if symmetry.step == 0 and count > 1:  # the Magnus map over T is that of the whole set: complete multipliers
         states = shot.states
         multipliers = np.linalg.eigvals(shot.jacobian if magnus is None else magnus.jacobian)
     else:
