@@ -10,7 +10,7 @@ import pytest
 import scipy.linalg
 
 from gearmj.lumped.kernel import kernel_system
-from gearmj.lumped.orbit import periodic_orbit
+from gearmj.lumped.orbit import periodic_orbit, steady_state
 from gearmj.lumped import symmetry as symmetry_module
 from gearmj.lumped.magnus import _exponentials, magnus_map
 from gearmj.lumped.orbit import state_basis
@@ -101,3 +101,22 @@ def test_stacked_exponentials_match_expm():
         for a, b in zip(_exponentials(stack.astype(dtype)), stack):
             exact = scipy.linalg.expm(b)
             assert np.abs(a - exact).max() < tolerance * np.abs(exact).max()
+
+
+def test_whole_period_magnus_shooting_lands_on_the_kernel_orbit():
+    """Consistency (a second route to the same fixed point): a planetary train without cyclic symmetry (the bundled
+    two-stage train, a spur pair behind the set) shot over the whole period by the engine's Magnus start and
+    correction (N = 1) lands on the kernel's orbit from the exact homogeneous columns to 1e-8 in q and q' (measured
+    2e-10), and the double-precision map gives every Floquet multiplier within 1e-6 of the columns' (measured 3.2e-7,
+    on strongly damped modes, |mu| <= 0.02) and the spectral radius within 1e-7 (measured 4e-9)."""
+    train = load_train(MODELS / "planetary_two_stage.toml")
+    system = compile_system(train)
+    assert cyclic_symmetry(system) is None
+    steps = 2048
+    basis = reduction(system)
+    engine = steady_state(system, steps, basis=basis)
+    exact = periodic_orbit(kernel_system(system), basis, steps, system.period.period)
+    for a, b in ((engine.trajectory.q, exact.trajectory.q), (engine.trajectory.q_rate, exact.trajectory.q_rate)):
+        assert np.abs(a - b).max() < 1e-8 * np.abs(b).max()
+    np.testing.assert_allclose(np.sort(np.abs(engine.multipliers)), np.sort(np.abs(exact.multipliers)), atol=1e-6)
+    assert abs(engine.max_multiplier - exact.max_multiplier) < 1e-7 * exact.max_multiplier
