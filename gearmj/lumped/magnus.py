@@ -1,4 +1,4 @@
-"""The reduced state map of a linear train system over an interval by the fourth-order Magnus integrator.
+"""The reduced state map of a linear train system over an interval by fourth- and sixth-order Magnus integrators.
 
 The lumped kernel's linear equations are, in the relative coordinates w = (G q, G q') of
 :func:`gearmj.lumped.orbit.state_basis`, w' = A(t) w + b(t) with
@@ -16,7 +16,8 @@ with two Gauss points (Iserles & Norsett 1999; Blanes, Casas & Ros 2000):
 
     Omega = h/2 (A_1 + A_2) + sqrt(3) h^2 / 12 [A_2, A_1],   w(t + h) = exp(Omega) w(t)
 
-on the augmented matrix [[A, b], [0, 0]], which also carries the particular part. The matrix exponential is exact
+on the augmented matrix [[A, b], [0, 0]], which also carries the particular part; where a cell spans many steps (low
+speeds), two such pieces are joined into one sixth-order piece (:func:`interval_map`). The matrix exponential is exact
 for the frozen dynamics, so the piece may span several periods of the highest natural frequency: the map costs a
 few dozen small exponentials instead of 2 n_r integrated columns. It is the approximate Jacobian with which
 :mod:`gearmj.lumped.symmetry` solves the boundary condition of the kernel's own (RK4) map.

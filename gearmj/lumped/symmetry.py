@@ -11,17 +11,21 @@ frame (the hinges stay).
   by block, and the monodromy over T is (S_r^-j Phi(T/N))^N (Floquet multipliers complete).
 * In phase (k = 0): x(t) = S x(t), the response lies in the symmetric subspace Fix(S); shooting there takes
   2 dim Fix + 1 columns instead of 2 n + 1 (about 1/N), and gives the multipliers of that subspace only.
+* No symmetry (:func:`whole_period`: N = 1, S = I): the boundary condition of the whole period, for the
+  preconditioned solve below.
 
 * Preconditioned solve (the engine's path for a linear law): the boundary condition is affine in the unknowns a,
   R(a) = (Phi - P) a + p, and the 2 n_r homogeneous columns of the exact Phi would cost 2 n_r runs over the
-  interval. Instead the fourth-order Magnus map of :mod:`gearmj.lumped.magnus` (stacked 41 x 41 exponentials on
-  the table cells) gives Phi_M, p_M and a_0 = (P - Phi_M)^-1 p_M, within 1e-5 to 1e-3 of the solution. One forced
+  interval. Instead the Magnus map of :mod:`gearmj.lumped.magnus` (stacked 41 x 41 exponentials on the table
+  cells, fourth order, sixth at low speed) gives Phi_M, p_M and a_0 = (P - Phi_M)^-1 p_M, within 1e-5 to 1e-3 of the solution. One forced
   kernel run from a_0 gives the residual r_0 and the chord correction d = (P - Phi_M)^-1 r_0. A correction below
   :data:`CORRECTION_LIMIT` of |a_0| is carried along the interval by the Magnus pieces (cubic Hermite in between)
   and added to the run: one kernel run in all. A larger one starts GMRES on R(a) = 0 right-preconditioned by
   (P - Phi_M)^-1 (Saad & Schultz 1986), one homogeneous kernel run per iteration, the orbit the forced run plus the
   GMRES combination of the stored runs (the response is linear), to :data:`KRYLOV_TOLERANCE`. The multipliers are
-  the Magnus map's (within 1e-4 of RK4's; closer to the exact flow's).
+  the Magnus map's, complete (in phase too: the map over T is the whole set's): for sequential phasing in single
+  precision, within ~1e-5 of RK4's; in phase and over the whole period in double precision, where they replace the
+  exact columns' of the whole period (the bundled sets' spectral radii within 1e-8 of RK4's).
 
 The kernel (:mod:`gearmj.lumped.kernel`) integrates, the reduced coordinates are those of
 :mod:`gearmj.lumped.orbit` (S commutes with the reduction: it keeps the rigid rotation and the mass).
