@@ -120,3 +120,22 @@ def test_whole_period_magnus_shooting_lands_on_the_kernel_orbit():
         assert np.abs(a - b).max() < 1e-8 * np.abs(b).max()
     np.testing.assert_allclose(np.sort(np.abs(engine.multipliers)), np.sort(np.abs(exact.multipliers)), atol=1e-6)
     assert abs(engine.max_multiplier - exact.max_multiplier) < 1e-7 * exact.max_multiplier
+
+
+def test_speed_sweep_shares_the_reduction_of_a_set():
+    """Consistency: a speed sweep of the sequentially phased set computes the reduction once and hands it to every
+    speed's shooting (its rigid rotation scales with the speed; the kernel's hold depends on its direction only); the
+    harmonics and spectral radii equal those of separate runs at each speed to 1e-12."""
+    from gearmj.lumped.run import run_lumped
+    from gearmj.lumped.sweep import model_at, sweep
+
+    train = load_train(MODELS / "planetary_set.toml", SEQUENTIAL)
+    speeds = train.drive.speed * np.array([0.6, 1.3])
+    swept = sweep(train, "speed", speeds)
+    for k, speed in enumerate(speeds):
+        single = run_lumped(model_at(train, "speed", speed), order_spectrum=False)
+        assert abs(single.max_floquet_multiplier - swept.max_floquet_multiplier[k]) < 1e-12
+        for mesh, spectra in single.mesh_complex_harmonics().items():
+            for name, harmonic in spectra.items():
+                table = swept.complex_harmonics[mesh][name][k]
+                assert np.abs(table - harmonic).max() <= 1e-12 * max(np.abs(harmonic).max(), 1e-300)

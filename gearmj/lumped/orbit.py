@@ -141,7 +141,8 @@ def steady_state(system: TrainSystem, steps: int, integrator: str = "rk4", perio
     """The periodic response over the common period at ``steps`` RK4 steps (+ 1 states, physical coordinates) and
     the Floquet multipliers; ``periodic``: the ready dense form of ``system`` (used when the dense form is),
     ``basis``: its ready :func:`gearmj.system.reduction` (of a system that differs from it only in speed: the
-    expansion and ``damped``, which are all that is read, do not depend on speed)."""
+    expansion, ``damped`` and the direction of the rigid rotation, which are all that is read, do not depend on
+    speed)."""
     basis = reduction(system) if basis is None else basis
     if dense(system, basis):
         periodic = periodic_system(system) if periodic is None else periodic
