@@ -6,6 +6,10 @@ run back to back, in alternating order. Prints the ratio and both methods' error
 The baseline takes its fastest correct path: it starts from the static deflection of the averaged system
 (not from rest) and stops as soon as the spectrum of the last period changes by less than 1e-4 / 30.
 
+The shooting here is phase A's standalone dense periodic form over the whole period (no cyclic symmetry, no Magnus
+map; 1.50x at load 2.5 on 2026-12-16). The engine's path for a set (shooting over T/N with the Magnus start, the
+issue's 100x goal) is measured by bench_planetary_train_shooting.py.
+
     python tests/benchmarks/bench_planetary_shooting.py [--speeds 24] [--rpm 500:6000]
 """
 
