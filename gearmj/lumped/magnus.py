@@ -1,4 +1,4 @@
-"""The reduced state map of a linear train system over an interval by the fourth-order Magnus integrator.
+"""The reduced state map of a linear train system over an interval by fourth- and sixth-order Magnus integrators.
 
 The lumped kernel's linear equations are, in the relative coordinates w = (G q, G q') of
 :func:`gearmj.lumped.orbit.state_basis`, w' = A(t) w + b(t) with
@@ -16,7 +16,8 @@ with two Gauss points (Iserles & Norsett 1999; Blanes, Casas & Ros 2000):
 
     Omega = h/2 (A_1 + A_2) + sqrt(3) h^2 / 12 [A_2, A_1],   w(t + h) = exp(Omega) w(t)
 
-on the augmented matrix [[A, b], [0, 0]], which also carries the particular part. The matrix exponential is exact
+on the augmented matrix [[A, b], [0, 0]], which also carries the particular part; where a cell spans many steps (low
+speeds), two such pieces are joined into one sixth-order piece (:func:`interval_map`). The matrix exponential is exact
 for the frozen dynamics, so the piece may span several periods of the highest natural frequency: the map costs a
 few dozen small exponentials instead of 2 n_r integrated columns. It is the approximate Jacobian with which
 :mod:`gearmj.lumped.symmetry` solves the boundary condition of the kernel's own (RK4) map.
@@ -33,10 +34,15 @@ import scipy.linalg
 from gearmj.system import Reduction, TrainSystem
 from gearmj.system.matrices import constant_matrices, spur_node_loads
 
-#: at most this many of the caller's RK4 steps per Magnus piece (at 40 steps per period of the highest mode: h omega
-#: <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the kernel's orbit
-#: and one GMRES iteration reaches KRYLOV_TOLERANCE at every speed from 500 to 6000 rpm)
+#: at most this many of the caller's RK4 steps per fourth-order Magnus piece (at 40 steps per period of the highest
+#: mode: h omega <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the
+#: kernel's orbit and one GMRES iteration reaches KRYLOV_TOLERANCE at every speed from 500 to 6000 rpm)
 MAGNUS_STEPS = 4
+#: largest h omega_max of a sixth-order piece (two fourth-order pieces of one table cell joined, see
+#: :func:`interval_map`): on the bench's four-planet set at 500 rpm (h omega = 1.19) the start is then 9.5e-5 from the
+#: kernel's orbit against 1.2e-4 from the fourth-order pieces; at h omega = 1.59 (tests' set at 512 steps) 1.3e-3
+#: against 7.5e-4
+SIXTH_ORDER_REACH = 1.25
 
 
 def linear_law(system: TrainSystem) -> bool:
@@ -74,12 +80,12 @@ def reduced_coefficients(system: TrainSystem, basis: Reduction, times: np.ndarra
     return out
 
 
-def magnus_pieces(system: TrainSystem, length: float, step: float) -> int:
-    """Pieces over ``length`` s: one per table cell of the finest mesh table, each split into pieces of at most
-    :data:`MAGNUS_STEPS` RK4 steps of ``step`` s."""
+def magnus_pieces(system: TrainSystem, length: float, step: float) -> tuple[int, int]:
+    """(pieces, cells) over ``length`` s: the table cells of the finest mesh table, each split into pieces of at
+    most :data:`MAGNUS_STEPS` RK4 steps of ``step`` s."""
     cell = min(mesh.table_pitch / mesh.nodes / abs(mesh.roll_speed) for mesh in system.meshes)
     cells = max(1, round(length / cell))
-    return cells * max(1, math.ceil(length / cells / (MAGNUS_STEPS * step) - 1e-9))
+    return cells * max(1, math.ceil(length / cells / (MAGNUS_STEPS * step) - 1e-9)), cells
 
 
 @dataclass(frozen=True)
@@ -99,7 +105,7 @@ class MagnusMap:
         piece: the piece maps at the ends, cubic Hermite interpolation with w' = A w in between (error about
         (h omega)^4 / 384 of the fastest content)."""
         m = len(start)
-        y = np.zeros((len(self.rates), m + 1), dtype=np.float32)
+        y = np.zeros((len(self.rates), m + 1), dtype=self.pieces.dtype)
         y[0, :m] = start / self.scale[:m]
         for k, piece in enumerate(self.pieces):
             y[k + 1] = piece @ y[k]
@@ -113,29 +119,79 @@ class MagnusMap:
         return np.vstack([inner, ends[-1:]])[:, :m] * self.scale[:m]
 
 
-def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int) -> MagnusMap:
-    """The map of w over [start, start + ``length``] in the relative coordinates by ``pieces`` equal fourth-order
-    Magnus steps (module docstring). The coefficients are read at the piece ends and taken linear in between (exact
-    inside a table cell), so Omega = h (A_0 + A_1) / 2 + h^2 / 12 [A_1 - A_0, A_0]."""
+def interval_map(system: TrainSystem, basis: Reduction, length: float, step: float, precision=np.float32
+                 ) -> MagnusMap:
+    """The map of w over [0, ``length``] for the caller's RK4 ``step``: fourth-order pieces of
+    :func:`magnus_pieces`, or where they pair up inside the table cells and a pair spans h omega_max <=
+    :data:`SIXTH_ORDER_REACH` (low speeds: a cell spans many steps), sixth-order pieces on the pairs -- half the
+    exponentials at the same accuracy. omega_max is the spectral radius of A(0). ``precision``: the floating type of
+    the exponentials and products (:func:`_map`)."""
+    pieces, cells = magnus_pieces(system, length, step)
     h = length / pieces
-    ends = reduced_coefficients(system, basis, start + h * np.arange(pieces + 1))
+    ends = reduced_coefficients(system, basis, h * np.arange(pieces + 1))
+    if (pieces // cells) % 2 == 0:
+        rate = np.abs(np.linalg.eigvals(ends[0, :-1, :-1])).max()
+        if 2 * h * rate <= SIXTH_ORDER_REACH:
+            return _map(ends[::2], length, 6, precision)
+    return _map(ends, length, 4, precision)
+
+
+def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int, order: int = 4
+               ) -> MagnusMap:
+    """The map of w over [start, start + ``length``] in the relative coordinates by ``pieces`` equal Magnus steps
+    of fourth or sixth ``order`` (module docstring)."""
+    return _map(reduced_coefficients(system, basis, start + length / pieces * np.arange(pieces + 1)), length, order)
+
+
+def _map(ends: np.ndarray, length: float, order: int, precision=np.float32) -> MagnusMap:
+    """The map from the augmented coefficients ``ends`` (overwritten) at the ends of equal pieces over ``length`` s,
+    taken linear in between (exact inside a table cell): with a_1 = h (A_0 + A_1) / 2 and a_2 = h (A_1 - A_0),
+
+        order 4:  Omega = a_1 - [a_1, a_2] / 12,
+        order 6:  C_1 = [a_1, a_2],  C_2 = -[a_1, C_1] / 60,  Omega = a_1 + [C_1 - 20 a_1, a_2 + C_2] / 240
+
+    (Blanes, Casas & Ros 2000, their sixth-order scheme on three Gauss points, whose third moment vanishes for
+    linear coefficients; tests/test_planetary_symmetry.py measures both orders).
+
+    ``precision``: single precision (the default) runs the stacked 41 x 41 products 4-5x faster and leaves ~5e-6 of
+    |Phi| (the multipliers within ~1e-5), enough to precondition; double precision leaves the truncation only (the
+    bundled in-phase set's spectral radius within 2e-8 of RK4's at its step)."""
+    h = length / (len(ends) - 1)
     scale = _balance(ends[0])
-    # single precision from here: the map only preconditions (GMRES removes its 1e-6), and the stacked 41 x 41
-    # products run 4-5x faster
     ends *= scale[None, None, :] / scale[None, :, None]
-    ends = ends.astype(np.float32)
+    ends = ends.astype(precision)
     first = ends[:-1]
     change = ends[1:] - first
-    omega = change @ first  # in place from here: fresh temporaries of ~1 MB fault their pages in on every call
-    omega -= first @ change
-    omega *= h * h / 12.0
-    change *= 0.5 * h
-    omega += change
-    np.multiply(first, h, out=change)
-    omega += change
+    if order == 4:  # in place: fresh temporaries of ~1 MB fault their pages in on every call
+        omega = change @ first
+        omega -= first @ change
+        omega *= h * h / 12.0
+        change *= 0.5 * h
+        omega += change
+        np.multiply(first, h, out=change)
+        omega += change
+    else:
+        change *= h                               # a_2
+        mean = first * h
+        mean += 0.5 * change                      # a_1
+        commutator = _commutator(mean, change)    # C_1
+        inner = _commutator(mean, commutator)     # -60 C_2
+        inner *= -1.0 / 60.0
+        inner += change                           # a_2 + C_2
+        commutator -= 20.0 * mean                 # C_1 - 20 a_1
+        omega = _commutator(commutator, inner)
+        omega *= 1.0 / 240.0
+        omega += mean
     steps = _exponentials(omega)
     total = _product(steps).astype(float) * scale[:, None] / scale[None, :]
     return MagnusMap(total[:-1, :-1], total[:-1, -1], steps, ends, scale, length)
+
+
+def _commutator(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """[a, b] = a b - b a of every pair of the stacks."""
+    out = a @ b
+    out -= b @ a
+    return out
 
 
 def _balance(matrix: np.ndarray) -> np.ndarray:

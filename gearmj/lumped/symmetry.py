@@ -11,17 +11,21 @@ frame (the hinges stay).
   by block, and the monodromy over T is (S_r^-j Phi(T/N))^N (Floquet multipliers complete).
 * In phase (k = 0): x(t) = S x(t), the response lies in the symmetric subspace Fix(S); shooting there takes
   2 dim Fix + 1 columns instead of 2 n + 1 (about 1/N), and gives the multipliers of that subspace only.
+* No symmetry (:func:`whole_period`: N = 1, S = I): the boundary condition of the whole period, for the
+  preconditioned solve below.
 
 * Preconditioned solve (the engine's path for a linear law): the boundary condition is affine in the unknowns a,
   R(a) = (Phi - P) a + p, and the 2 n_r homogeneous columns of the exact Phi would cost 2 n_r runs over the
-  interval. Instead the fourth-order Magnus map of :mod:`gearmj.lumped.magnus` (stacked 41 x 41 exponentials on
-  the table cells) gives Phi_M, p_M and a_0 = (P - Phi_M)^-1 p_M, within 1e-5 to 1e-3 of the solution. One forced
+  interval. Instead the Magnus map of :mod:`gearmj.lumped.magnus` (stacked 41 x 41 exponentials on the table
+  cells, fourth order, sixth at low speed) gives Phi_M, p_M and a_0 = (P - Phi_M)^-1 p_M, within 1e-5 to 1e-3 of the solution. One forced
   kernel run from a_0 gives the residual r_0 and the chord correction d = (P - Phi_M)^-1 r_0. A correction below
   :data:`CORRECTION_LIMIT` of |a_0| is carried along the interval by the Magnus pieces (cubic Hermite in between)
   and added to the run: one kernel run in all. A larger one starts GMRES on R(a) = 0 right-preconditioned by
   (P - Phi_M)^-1 (Saad & Schultz 1986), one homogeneous kernel run per iteration, the orbit the forced run plus the
   GMRES combination of the stored runs (the response is linear), to :data:`KRYLOV_TOLERANCE`. The multipliers are
-  the Magnus map's (within 1e-4 of RK4's; closer to the exact flow's).
+  the Magnus map's, complete (in phase too: the map over T is the whole set's): for sequential phasing in single
+  precision, within ~1e-5 of RK4's; in phase and over the whole period in double precision, where they replace the
+  exact columns' of the whole period (the bundled sets' spectral radii within 1e-8 of RK4's).
 
 The kernel (:mod:`gearmj.lumped.kernel`) integrates, the reduced coordinates are those of
 :mod:`gearmj.lumped.orbit` (S commutes with the reduction: it keeps the rigid rotation and the mass).
@@ -38,12 +42,12 @@ import scipy.linalg
 from gearmj.blas import single_blas_thread
 from gearmj.lumped.integrate import Trajectory
 from gearmj.lumped.kernel import kernel_system, propagate
-from gearmj.lumped.magnus import MagnusMap, linear_law, magnus_map, magnus_pieces
-from gearmj.lumped.orbit import state_basis
+from gearmj.lumped.magnus import MagnusMap, interval_map, linear_law
+from gearmj.lumped.orbit import block_diag, state_basis
 from gearmj.lumped.shooting import SteadyState
 from gearmj.planetary.lumped import CENTRAL
-from gearmj.planetary.phasing import mesh_lags
-from gearmj.system import TrainSystem, reduction
+from gearmj.planetary.phasing import sun_phases
+from gearmj.system import Reduction, TrainSystem, reduction
 
 
 @dataclass(frozen=True)
@@ -78,10 +82,17 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
             source, target = (index[f"{part.name}_planet{(n + k) % count + 1}_{kind}"] for k in (0, 1))
             turn[source, source] = 0.0
             turn[target, source] = 1.0
-    gamma = mesh_lags(part.geometry)[0][1] if count > 1 else 0.0
+    geometry = part.geometry
+    gamma = sun_phases(geometry.sun_mesh.pinion.teeth, geometry.planet_angles)[1] if count > 1 else 0.0
     # a set running backwards (driven at the carrier or the ring) meets the same lags in the opposite time order:
     # x(t + gamma T) = S^-1 x(t)
     return CyclicSymmetry(turn, count, round(part.direction * gamma * count) % count)
+
+
+def whole_period(system: TrainSystem) -> CyclicSymmetry:
+    """The trivial symmetry (N = 1, S = I: x(t + T) = x(t)) with which :func:`cyclic_orbit` shoots a system without
+    cyclic symmetry over the whole period by the same Magnus start and correction."""
+    return CyclicSymmetry(np.eye(system.size), 1, 0)
 
 
 #: largest chord correction |a_1 - a_0| / |a_0| carried by the Magnus pieces instead of kernel runs (its own error is
@@ -94,42 +105,43 @@ KRYLOV_TOLERANCE, KRYLOV_ITERATIONS = 1e-8, 12
 
 
 @single_blas_thread
-def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | None = None, preconditioned: bool = True
-                 ) -> SteadyState:
+def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | None = None, preconditioned: bool = True,
+                 basis: Reduction | None = None) -> SteadyState:
     """The periodic response over one period at ``steps`` RK4 steps (+ 1 states, physical coordinates), by shooting
     with the cyclic symmetry (module docstring); ``steps`` a multiple of N.
 
     ``preconditioned`` and :func:`magnus_applies`: the Magnus start and correction (GMRES on kernel runs when the
     correction is large), the multipliers complete, the Magnus map's; else (or when GMRES stalls) the exact
     homogeneous columns of the kernel's map, the multipliers complete for sequential phasing and those of the
-    symmetric subspace in phase."""
+    symmetric subspace in phase. ``basis``: the system's ready reduction (of a system that differs from it only in
+    speed: see :func:`gearmj.lumped.orbit.steady_state`)."""
     symmetry = cyclic_symmetry(system) if symmetry is None else symmetry
     if symmetry is None:
         raise ValueError("the system has no cyclic symmetry (one planetary set, equally spaced planets)")
     count = symmetry.planets
     if steps % count:
         raise ValueError(f"steps = {steps} must be a multiple of the {count} planets")
-    basis = reduction(system)
+    basis = reduction(system) if basis is None else basis
     kernel = kernel_system(system, basis=basis)
     expand, project = state_basis(basis)
-    state_turn = scipy.linalg.block_diag(symmetry.turn, symmetry.turn)
+    state_turn = block_diag(symmetry.turn, symmetry.turn)
     h = system.period.period / steps
     turn_r = project @ state_turn @ expand
-    if symmetry.step == 0:   # in phase: x(t) = S x(t), shoot over T in the symmetric subspace
+    if symmetry.step == 0 and count > 1:   # in phase: x(t) = S x(t), shoot over T in the symmetric subspace
         fixed = scipy.linalg.null_space(turn_r - np.eye(len(turn_r)), rcond=1e-10)
         problem = _Boundary(expand @ fixed, fixed.T @ project, np.eye(fixed.shape[1]), steps, h)
-    else:                    # sequential: x(t + T/N) = S^j x(t), shoot over T/N
+    else:  # sequential: x(t + T/N) = S^j x(t), shoot over T/N (the whole period for N = 1)
         j = pow(symmetry.step, -1, count)
         fixed, power = None, np.linalg.matrix_power(turn_r, j)
         problem = _Boundary(expand, project, power, steps // count, h)
     shot, magnus = None, None
     if preconditioned and magnus_applies(system, basis):
-        length = problem.steps * h
-        magnus = magnus_map(system, basis, 0.0, length, magnus_pieces(system, length, h))
+        # in phase and N = 1 the map's multipliers replace the exact columns' of the whole period: double precision
+        magnus = interval_map(system, basis, problem.steps * h, h, np.float64 if symmetry.step == 0 else np.float32)
         shot = _preconditioned_orbit(kernel, problem, magnus, np.eye(len(turn_r)) if fixed is None else fixed,
                                      expand)
     shot = shot or _exact_orbit(kernel, problem)
-    if symmetry.step == 0:  # the Magnus map over T is that of the whole set: complete multipliers
+    if symmetry.step == 0 and count > 1:  # the Magnus map over T is that of the whole set: complete multipliers
         states = shot.states
         multipliers = np.linalg.eigvals(shot.jacobian if magnus is None else magnus.jacobian)
     else:
