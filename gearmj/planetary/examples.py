@@ -84,3 +84,31 @@ def example_set(planets: int = 4, sun_teeth: int = 28, planet_teeth: int = 26, r
     operating = PlanetaryOperating(sun_torque=sun_torque, sun_speed=sun_rpm * math.pi / 30)
     return PlanetarySet(sun=sun, planet=planet, ring=ring, carrier=carrier, planets=planets, module=module,
                         operating=operating, **options)
+
+
+def lin_parker_helical(planets: int, base_helix_angle: float, hand: int = 1,
+                       carrier_speed: float = 0.0) -> "HelicalPlanetary":
+    """Lin & Parker's Table 1 set (:func:`lin_parker_1999`) given the six-DOF helical model's out-of-plane data.
+
+    The out-of-plane values are chosen here (not published): diametral inertias of thin discs J_d = J_p / 2
+    (J_p = (I/r^2) r^2), axial bearings 1e8 N/m on every central member and pin, tilting stiffnesses 1e7 N m/rad
+    (central members) and 5e6 N m/rad (planet pins), face width 30 mm, and both contact zones 12 mm long, from 5 mm before
+    to 7 mm beyond the operating pitch point (sun: l_P = r_bs tan alpha; ring: l_P = -r_br tan alpha, the ring's
+    roll running the other way): a zone centred on P would leave the planets' tilt about their radial axis
+    decoupled from the mean mesh force, a coincidence real tooth counts do not have. Lin & Parker's mesh
+    stiffness 5e8 N/m is the transverse one (k_t).
+    """
+    from gearmj.planetary.helical_lumped import HelicalPlanetary, MeshZone, OutOfPlane
+
+    planar = lin_parker_1999(planets, carrier_speed)
+
+    def out(member, tilt: float) -> OutOfPlane:
+        return OutOfPlane(0.5 * member.rotational_mass * member.radius**2, 1e8, tilt)
+
+    before, after, face = 5e-3, 7e-3, 0.03
+    sun_pitch = planar.sun.radius * math.tan(planar.sun_pressure_angle)
+    ring_pitch = -planar.ring.radius * math.tan(planar.ring_pressure_angle)
+    return HelicalPlanetary(planar, out(planar.sun, 1e7), out(planar.ring, 1e7), out(planar.carrier, 1e7),
+                            out(planar.planet, 5e6), base_helix_angle, hand,
+                            MeshZone(sun_pitch - before, sun_pitch + after, face),
+                            MeshZone(ring_pitch - after, ring_pitch + before, face))

@@ -92,8 +92,13 @@ def reduction(params: LumpedPlanetary, mass: np.ndarray, stiffness: np.ndarray, 
 
     ``keep_last`` names the preferred rotation coordinate d to eliminate (the output member's).
     """
-    names = coordinate_names(params.planets)
-    basis = free_basis(params)
+    return spring_reduction(coordinate_names(params.planets), free_basis(params), mass, stiffness, keep_last)
+
+
+def spring_reduction(names: tuple[str, ...], basis: np.ndarray, mass: np.ndarray, stiffness: np.ndarray,
+                     keep_last: str = "carrier_u") -> Reduction:
+    """:func:`reduction` for any coordinates ``names`` with the free selection ``basis`` (the planar and the
+    six-DOF helical models, :mod:`gearmj.planetary.helical_lumped`); rotations are the names ending in ``_u``."""
     k_free = basis.T @ stiffness @ basis
     null = scipy.linalg.null_space(k_free, rcond=NULL_TOLERANCE)
     free_names = [names[i] for i in np.flatnonzero(basis.any(axis=1))]

@@ -1,0 +1,167 @@
+"""A helical planetary set with real teeth: the hands, the transverse section and the six-DOF parameters.
+
+A helical set is a :class:`gearmj.planetary.model.PlanetarySet` with a :class:`Helix`: the reference helix angle
+beta and the hand of each member. ``module`` and ``pressure_angle`` are those of ``Helix.pitch_plane`` as for a
+helical pair (``transverse`` by default, or ``normal``); the profile shifts are normal shifts x_n, the addenda
+and dedenda factors of the normal module.
+
+* Hands: the sun meshes externally with the planets and has the other hand; the ring meshes internally and has
+  the planets' hand (the contact line of an internal mesh is common to two helicoids of the same hand). Anything
+  else is refused (:func:`planet_hand`).
+* Transverse section (:func:`transverse_set`): the spur set of module m_t = m_n / cos beta and pressure angle
+  tan alpha_t = tan alpha_n / cos beta, its tip and root diameters those of the helical teeth (z m_t +- 2 m_n (h
+  +- x_n)) and its shifts x_n cos beta (the same transverse tooth thickness m_t pi/2 + 2 x_n m_n tan alpha_n).
+  The assembly and interference checks, the mesh phases of Parker & Lin (2004) and the internal PEM of the
+  ring tooth are those of this section; all planets sit in the same axial position, so every transverse section
+  has the same phases.
+* Mesh stiffness (:func:`helical_parameters`): the mean transverse stiffness k_t of the sun-planet mesh is the
+  helical pair's (:func:`gearmj.mesh.helical.mean_transverse_stiffness`: the slice method for ``pem``), that of
+  the ring-planet mesh the cycle mean of the internal mesh's transverse PEM + LTCA (no slice method exists for an
+  internal helical mesh; stated in docs/planetary.md). Each mesh then spreads k_t over its contact lines with the
+  constant density k_t / (L_mean cos^2 beta_b) of :func:`gearmj.mesh.helical.stiffness_density`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from gearmj.errors import ModelError
+from gearmj.geometry.helical import HelicalGeometry, helical_geometry
+from gearmj.mesh.helical import diametral_inertia, mean_transverse_stiffness
+from gearmj.model.schema import GearPair, PairGeometryInput, Support
+from gearmj.planetary.geometry import PlanetaryGeometry, planetary_geometry
+from gearmj.planetary.helical_lumped import HelicalPlanetary, MeshZone, OutOfPlane
+from gearmj.planetary.meshes import PlanetaryMeshes, planetary_meshes
+from gearmj.planetary.model import PlanetarySet, sun_pair
+from gearmj.planetary.parameters import lumped_parameters
+
+HANDS = {"right": 1, "left": -1}
+#: largest reference helix angle accepted, rad
+MAX_HELIX = math.radians(45.0)
+
+
+@dataclass(frozen=True)
+class Helix:
+    """Reference helix angle beta (rad, 0 < beta <= 45 deg), the hand ("right" | "left") of each member and the
+    plane of the set's module and pressure angle ("transverse" | "normal", as ``pair.pitch_plane``)."""
+
+    angle: float
+    sun: str = "left"
+    planet: str = "right"
+    ring: str = "right"
+    pitch_plane: str = "transverse"
+
+
+def planet_hand(helix: Helix, prefix: str = "helix") -> int:
+    """The planets' hand h (+1 right, -1 left) after the checks of the module doc (one ModelError sentence each)."""
+    if not 0.0 < helix.angle <= MAX_HELIX:
+        raise ModelError(f"{prefix}.helix_angle = {math.degrees(helix.angle):.6g} deg is outside (0, 45] deg "
+                         "(use 0 without a helix section for a spur set).")
+    for member in ("sun", "planet", "ring"):
+        if getattr(helix, member) not in HANDS:
+            raise ModelError(f"{prefix}.{member}_hand = {getattr(helix, member)!r}; allowed: right, left.")
+    if helix.pitch_plane not in ("transverse", "normal"):
+        raise ModelError(f"{prefix}.pitch_plane = {helix.pitch_plane!r}; allowed: transverse, normal.")
+    if helix.sun == helix.planet:
+        raise ModelError(f"{prefix}: sun_hand = {helix.sun!r} and planet_hand = {helix.planet!r}; the sun meshes "
+                         "externally with the planets and needs the other hand (a left-hand sun with right-hand "
+                         "planets, or the reverse).")
+    if helix.ring != helix.planet:
+        raise ModelError(f"{prefix}: ring_hand = {helix.ring!r} and planet_hand = {helix.planet!r}; an internal mesh "
+                         "needs the ring of the planets' hand.")
+    return HANDS[helix.planet]
+
+
+def transverse_module(pset: PlanetarySet, helix: Helix) -> tuple[float, float]:
+    """(m_t, alpha_t) of the transverse section."""
+    if helix.pitch_plane == "transverse":
+        return pset.module, pset.pressure_angle
+    return (pset.module / math.cos(helix.angle),
+            math.atan(math.tan(pset.pressure_angle) / math.cos(helix.angle)))
+
+
+def transverse_set(pset: PlanetarySet, helix: Helix) -> PlanetarySet:
+    """The spur set of the transverse section of ``pset`` (module doc)."""
+    m_t, alpha_t = transverse_module(pset, helix)
+    cos_b = math.cos(helix.angle)
+    m_n = m_t * cos_b
+
+    def external(gear):
+        tip = gear.outside_diameter or gear.teeth * m_t + 2 * m_n * (gear.addendum_factor + gear.profile_shift)
+        root = gear.root_diameter or gear.teeth * m_t - 2 * m_n * (gear.dedendum_factor - gear.profile_shift)
+        return dataclasses.replace(gear, outside_diameter=tip, root_diameter=root,
+                                   profile_shift=gear.profile_shift * cos_b)
+
+    ring = pset.ring
+    tip = ring.tip_diameter or ring.teeth * m_t - 2 * m_n * (ring.addendum_factor - ring.profile_shift)
+    root = ring.root_diameter or ring.teeth * m_t + 2 * m_n * (ring.dedendum_factor + ring.profile_shift)
+    ring = dataclasses.replace(ring, tip_diameter=tip, root_diameter=root, profile_shift=ring.profile_shift * cos_b)
+    return dataclasses.replace(pset, sun=external(pset.sun), planet=external(pset.planet), ring=ring,
+                               module=m_t, pressure_angle=alpha_t)
+
+
+def helical_sun_pair(pset: PlanetarySet, helix: Helix, center_distance: float) -> GearPair:
+    """The sun-planet mesh as a helical :class:`GearPair` (normal module, helix angle) at its operating point."""
+    pair = sun_pair(pset, center_distance)
+    return dataclasses.replace(pair, pair=PairGeometryInput(module=pset.module, pressure_angle=pset.pressure_angle,
+                                                            center_distance=center_distance, helix_angle=helix.angle,
+                                                            pitch_plane=helix.pitch_plane))
+
+
+@dataclass(frozen=True)
+class HelicalSet:
+    """What the six-DOF model of a helical set is built from: parameters, transverse geometry and tables, the
+    helical geometry of both meshes (sun: the helical pair's; ring: the internal transverse section)."""
+
+    params: HelicalPlanetary
+    transverse: PlanetarySet
+    geometry: PlanetaryGeometry
+    cycles: PlanetaryMeshes
+    sun_mesh: HelicalGeometry
+    ring_mesh: HelicalGeometry
+    sun_pair: GearPair
+
+
+def _out_of_plane(support: Support, inertia: float, mass: float, zeta: float, label: str,
+                  finite: bool = False) -> OutOfPlane:
+    axial, tilt = support.bearing_stiffness_z, support.tilt_stiffness
+    if finite and (math.isinf(axial) or math.isinf(tilt)):
+        raise ModelError(f"{label}.support: bearing_stiffness_z = {axial:.6g} N/m and tilt_stiffness = {tilt:.6g} "
+                         "N m/rad must be finite for a helical set's planet pins (a rigid pin ties the planet to "
+                         "the carrier).")
+
+    def damping(k: float, m: float) -> float:
+        return 0.0 if math.isinf(k) else 2 * zeta * math.sqrt(k * m)
+
+    return OutOfPlane(inertia, axial, tilt, damping(axial, mass), damping(tilt, inertia))
+
+
+def helical_parameters(pset: PlanetarySet, helix: Helix) -> HelicalSet:
+    """The six-DOF model of ``pset`` with ``helix`` (module doc)."""
+    hand = planet_hand(helix)
+    tset = transverse_set(pset, helix)
+    geom = planetary_geometry(tset)
+    cycles = planetary_meshes(tset, geom)
+    pair = helical_sun_pair(pset, helix, geom.center_distance)
+    sun_helical = helical_geometry(pair)
+    beta, beta_b = sun_helical.helix_angle, sun_helical.base_helix_angle
+    ring_helical = HelicalGeometry(geom.ring_mesh, beta, beta_b, min(pset.planet.face_width, pset.ring.face_width))
+    planar = dataclasses.replace(lumped_parameters(tset, cycles),
+                                 sun_mesh_stiffness=mean_transverse_stiffness(pair, sun_helical))
+    zeta = pset.damping.bearing_ratio
+    ring, carrier = pset.ring, pset.carrier
+    ring_tilt = ring.polar_inertia / 2 + ring.mass * ring.face_width**2 / 12
+    out = {"sun": _out_of_plane(pset.sun.support, diametral_inertia(pset.sun), pset.sun.mass, zeta, "sun"),
+           "ring": _out_of_plane(ring.support, ring_tilt, ring.mass, zeta, "ring"),
+           "carrier": _out_of_plane(carrier.support, carrier.polar_inertia / 2, carrier.mass, zeta, "carrier"),
+           "planet": _out_of_plane(pset.planet.support, diametral_inertia(pset.planet), pset.planet.mass, zeta,
+                                   "planet", finite=True)}
+    sun_geom, ring_geom = geom.sun_mesh, geom.ring_mesh
+    ring_tangent = ring_geom.L_T
+    params = HelicalPlanetary(planar, out["sun"], out["ring"], out["carrier"], out["planet"], beta_b, hand,
+                              MeshZone(sun_geom.L_XA, sun_geom.L_XD, sun_helical.face_width),
+                              MeshZone(-(ring_geom.L_XD + ring_tangent), -(ring_geom.L_XA + ring_tangent),
+                                       ring_helical.face_width))
+    return HelicalSet(params, tset, geom, cycles, sun_helical, ring_helical, pair)
