@@ -50,6 +50,12 @@ def train_text(p: dict) -> str:
                   f"    mesh phases (cycles): sun-planet {phases}; ring-planet {ring}"]
         if s["sun_excitation"]:
             lines.append("    sun excitation of mesh orders 1-5 (Parker 2000): " + ", ".join(s["sun_excitation"]))
+        if "helix" in s:
+            h = s["helix"]
+            lines.append(f"    helix {h['helix_angle_deg']:.4g} deg (base {h['base_helix_angle_deg']:.4g} deg): sun "
+                         f"{h['hands']['sun']}, planets {h['hands']['planet']}, ring {h['hands']['ring']}; face contact "
+                         f"ratios sun {h['face_contact_ratio']['sun']:.4f} / ring {h['face_contact_ratio']['ring']:.4f};"
+                         f" sun thrust {h['sun_thrust_n']:.4g} N")
     lines.append("  shafts:")
     for s in p["shafts"]:
         lines.append(f"    {s['name']:12s} {', '.join(s['gears']) or '-':24s} {s['speed_rpm']:10.2f} rpm {s['direction']:17s}"

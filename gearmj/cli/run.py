@@ -83,7 +83,8 @@ def text_report(result: RunResult) -> str:
             names = [f"{mesh}_dte_m"] + [n for n in table if n.endswith(("_fx_n", "_fy_n", "_fz_n"))]
             lines.append(f"mesh {mesh} (orders of its mesh frequency):")
         else:
-            names = [n for n in TEXT_OUTPUTS if n in table]
+            names = [n for n in TEXT_OUTPUTS if n in table] or [  # a helical planetary set's run
+                n for n in table if n.endswith(("_fx_n", "_fy_n", "_fz_n", "planet1_normal_n", "planet1_pin_mt_nm"))]
         orders = min(5, len(table[names[0]]))
         width = max(10, max(len(n) for n in names))
         lines.append(f"{'output':>{width}} " + " ".join(f"{'n=' + str(k + 1):>11}" for k in range(orders)))

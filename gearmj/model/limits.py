@@ -179,13 +179,15 @@ TRAIN = {
 #: a train file's planetary sets (the sun and the planet are checked as the gears of the sun-planet pair)
 PLANETARY = {
     "set": {"planets": Limit(1, 64, "", 1.0, "sets have 2-12 planets")},
-    "member": {"torsional_stiffness": TORSIONAL, "bearing_stiffness": stiffness(free=True)},
+    "member": {"torsional_stiffness": TORSIONAL, "bearing_stiffness": stiffness(free=True),
+               "axial_stiffness": stiffness(), "tilt_stiffness": SUPPORT["tilt_stiffness"]},
     "ring": {**{key: GEAR[key] for key in ("teeth", "face_width", "mass", "polar_inertia", "addendum_factor",
                                            "dedendum_factor", "profile_shift", "roughness")},
              "tip_diameter": GEAR["outside_diameter"], "root_diameter": GEAR["outside_diameter"],
              "rim_diameter": GEAR["outside_diameter"]},
     "carrier": {"mass": GEAR["mass"], "polar_inertia": GEAR["polar_inertia"]},
-    "planet": {"radial_stiffness": stiffness(), "tangential_stiffness": stiffness(),
+    "planet": {"radial_stiffness": stiffness(), "tangential_stiffness": stiffness(), "axial_stiffness": stiffness(),
+               "tilt_stiffness": SUPPORT["tilt_stiffness"],
                "radial_pin_errors": length(-1, 1, "pin position errors of microns", "um"),
                "tangential_pin_errors": length(-1, 1, "pin position errors of microns", "um")},
 }

@@ -136,9 +136,7 @@ def check_planetary(name: str, set_input: PlanetaryInput, shafts: dict) -> None:
     validate_planetary_keys(name, set_input)  # ranges first: the train's kinematics use the tooth counts
     held_member(name, set_input)
     if set_input.helix_angle != 0.0:
-        raise ModelError(f"{prefix}.helix_angle = {math.degrees(set_input.helix_angle):.6g} deg: helical planetary "
-                         "sets are not supported (the internal helical mesh and the planets' tilting are not "
-                         "modelled); use a spur set (0 deg).")
+        check_helix(name, set_input)
     if (set_input.module is None) == (set_input.diametral_pitch is None):
         raise ModelError(f"{prefix}: give exactly one of module and diametral_pitch.")
     used = {}
@@ -180,6 +178,39 @@ def check_planetary(name: str, set_input: PlanetaryInput, shafts: dict) -> None:
                              "planets.")
 
 
+def set_helix(set_input: PlanetaryInput):
+    """The :class:`gearmj.planetary.model.Helix` of a set (None for a spur set); absent member hands follow the
+    planets' (the sun the other hand, the ring the same)."""
+    from gearmj.planetary.model import Helix
+
+    if set_input.helix_angle == 0.0:
+        return None
+    other = "left" if set_input.hand == "right" else "right"
+    return Helix(abs(set_input.helix_angle), set_input.sun_hand or other, set_input.hand,
+                 set_input.ring_hand or set_input.hand, set_input.pitch_plane)
+
+
+def check_helix(name: str, set_input: PlanetaryInput) -> None:
+    """A helical set: consistent hands and angle (:func:`gearmj.planetary.helical_set.planet_hand`), and its planets'
+    axial and tilting pin stiffnesses given (one ModelError sentence each)."""
+    from gearmj.planetary.helical_set import planet_hand
+
+    prefix = f"planetary.{name}"
+    if set_input.helix_angle < 0:
+        raise ModelError(f"{prefix}.helix_angle = {math.degrees(set_input.helix_angle):.6g} deg: give the angle "
+                         "positive and the planets' helix as hand = \"right\" or \"left\".")
+    planet_hand(set_helix(set_input), prefix)
+    for key in ("radial_pin_errors", "tangential_pin_errors"):
+        if getattr(set_input.planet, key):
+            raise ModelError(f"{prefix}.planet.{key}: pin position errors are not modelled in a helical set yet; "
+                             "leave them out.")
+    for key in ("axial_stiffness", "tilt_stiffness"):
+        value = getattr(set_input.planet, key)
+        if value is None or not (value > 0 and math.isfinite(value)):
+            raise ModelError(f"{prefix}.planet.{key} = {value!r}: a helical set needs it positive and finite (the "
+                             "planet's axial and tilting freedom on its pin; a rigid pin is not supported).")
+
+
 def speed_ratio(sun_teeth: int, ring_teeth: int, fixed: str) -> Fraction:
     """FORWARD's output speed over its input speed, signed about the same axis (module docstring), exactly."""
     if fixed == "ring":
@@ -206,6 +237,7 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
     FORWARD's input) or against it (-1, driven at its output), on the axis ``position``; phase-A checks with the
     part named in the errors."""
     from gearmj.planetary.geometry import planetary_geometry
+    from gearmj.planetary.helical_set import transverse_set
     from gearmj.planetary.meshes import check_method
     from gearmj.planetary.model import Carrier, PlanetaryOperating, PlanetarySet, RingGear, kinematics
 
@@ -216,7 +248,8 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
                          "a positive torque (from the drive side to a load).")
 
     def support(member) -> Support:
-        return Support(bearing_stiffness_x=member.bearing_stiffness, bearing_stiffness_y=member.bearing_stiffness)
+        return Support(bearing_stiffness_x=member.bearing_stiffness, bearing_stiffness_y=member.bearing_stiffness,
+                       bearing_stiffness_z=member.axial_stiffness, tilt_stiffness=member.tilt_stiffness)
 
     def gear(given, bearing: Support) -> Gear:
         fields = {f.name: getattr(given, f.name) for f in dataclasses.fields(Gear) if f.name != "support"}
@@ -228,8 +261,10 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
                              "leave the table out (errors enter the spur and helical meshes of the train).")
     planet = set_input.planet
     sun = gear(set_input.sun, support(set_input.sun))
+    pin = {key: value for key, value in (("bearing_stiffness_z", planet.axial_stiffness),
+                                         ("tilt_stiffness", planet.tilt_stiffness)) if value is not None}
     planet_gear = gear(planet, Support(bearing_stiffness_x=planet.radial_stiffness,
-                                                 bearing_stiffness_y=planet.tangential_stiffness))
+                                       bearing_stiffness_y=planet.tangential_stiffness, **pin))
     ring_in = set_input.ring
     ring = RingGear(teeth=ring_in.teeth, face_width=ring_in.face_width, mass=ring_in.mass,
                     polar_inertia=ring_in.polar_inertia, tip_diameter=ring_in.tip_diameter,
@@ -246,11 +281,11 @@ def planetary_part(name: str, set_input: PlanetaryInput, sun_torque: float, sun_
                         module=_module(set_input), operating=operating, pressure_angle=set_input.pressure_angle,
                         planet_angles=set_input.planet_angles, center_distance=set_input.center_distance,
                         friction=set_input.friction, lubricant=set_input.lubricant, damping=set_input.damping,
-                        stiffness=set_input.stiffness, name=name)
+                        stiffness=set_input.stiffness, name=name, helix=set_helix(set_input))
     pset = _checked_members(pset)
     try:
         check_method(pset)
-        geom = planetary_geometry(pset)
+        geom = planetary_geometry(pset if pset.helix is None else transverse_set(pset, pset.helix))
     except ModelError as exc:
         raise ModelError(f"{prefix}: {exc}") from None
     speeds = kinematics(pset)
@@ -282,6 +317,10 @@ def _checked_members(pset):
 
     prefix = f"planetary.{pset.name}"
     pair = sun_pair(pset)
+    if pset.helix is not None:  # the helical sun-planet pair at the standard centre distance
+        from gearmj.planetary.helical_set import helical_sun_pair
+
+        pair = helical_sun_pair(pset, pset.helix, None)
     bare = {label: dataclasses.replace(getattr(pair, label), support=Support()) for label in ("pinion", "gear")}
     try:
         validate_model(dataclasses.replace(pair, **bare))  # the supports: bearing and pin keys, checked before

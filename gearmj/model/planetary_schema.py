@@ -1,11 +1,12 @@
-"""The ``[planetary.<name>]`` part of a train file: a spur planetary set (sun, N planets, ring, carrier), SI.
+"""The ``[planetary.<name>]`` part of a train file: a spur or helical planetary set (sun, N planets, ring, carrier), SI.
 
 A set names its members in sub-tables. The sun and the planet (all N alike) take the keys of a ``[gear.<name>]``
 table; the ring those of an internal gear; the carrier its mass and inertia. Each of the sun, ring and carrier
 either turns with a shaft of the train (``shaft``; rigidly when that shaft carries no gears, else through
 ``torsional_stiffness``) or is held by the housing (``fixed = true``, through ``torsional_stiffness``, omitted:
 rigid). Each sits on its own housing bearing (``bearing_stiffness``, isotropic; 0: floating; omitted: rigid); the
-planets on their pins on the carrier (``radial_stiffness``, ``tangential_stiffness``). The meaning of each key:
+planets on their pins on the carrier (``radial_stiffness``, ``tangential_stiffness``). A helical set (``helix_angle`` > 0, the planets' ``hand``)
+adds the axial and tilting stiffnesses of every bearing and pin. The meaning of each key:
 ``docs/planetary.md``.
 """
 
@@ -15,7 +16,8 @@ import math
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-from gearmj.model.schema import (DampingSettings, FrictionSettings, Gear, Lubricant, Material, StiffnessSettings, quantity, table)
+from gearmj.model.schema import (DampingSettings, FrictionSettings, Gear, Lubricant, Material, StiffnessSettings, choice,
+                                 quantity, table)
 
 #: the members of a set that connect to the train (the planets are internal to the set)
 MEMBERS = ("sun", "ring", "carrier")
@@ -33,6 +35,10 @@ class MemberInput:
     torsional_damping_ratio: float = quantity("dimensionless", 0.02, "damping ratio of that joint or hold")
     bearing_stiffness: float = quantity("stiffness", math.inf, "radial stiffness of its bearing to the housing, the "
                                         "same in every direction, N/m (0: floating)")
+    axial_stiffness: float = quantity("stiffness", math.inf, "axial stiffness of its bearing to the housing (helical "
+                                      "sets: it takes the thrust), N/m (omitted: rigid)")
+    tilt_stiffness: float = quantity("torsional_stiffness", math.inf, "tilting stiffness of its bearing about each "
+                                     "diameter (helical sets), N m/rad (omitted: rigid)")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -52,6 +58,10 @@ class PlanetInput(Gear):
 
     radial_stiffness: float = quantity("stiffness", doc="planet bearing stiffness along the carrier radius, N/m")
     tangential_stiffness: float = quantity("stiffness", doc="planet bearing stiffness along the carrier tangent, N/m")
+    axial_stiffness: float | None = quantity("stiffness", None, "axial stiffness of the planet on its pin, N/m "
+                                             "(helical sets: required)")
+    tilt_stiffness: float | None = quantity("torsional_stiffness", None, "tilting stiffness of the planet on its pin "
+                                            "about its radial and tangential axes, N m/rad (helical sets: required)")
     radial_pin_errors: tuple[float, ...] = field(default=(), metadata={
         "list": "length", "doc": "radial position error of each planet pin, outward (one value per planet), m"})
     tangential_pin_errors: tuple[float, ...] = field(default=(), metadata={
@@ -87,13 +97,20 @@ class CarrierInput(MemberInput):
 
 @dataclass(frozen=True, kw_only=True)
 class PlanetaryInput:
-    """A spur planetary set of a train: cutting data, planet positions, placement, members and mesh settings."""
+    """A planetary set of a train: cutting data, helix, planet positions, placement, members and mesh settings."""
 
     planets: int = field(metadata={"integer": True, "doc": "number of planets N", "required": True})
     module: float | None = quantity("length", None, "module m (give module or diametral_pitch)")
     diametral_pitch: float | None = quantity("inverse_length", None, "diametral pitch P = 1/m, 1/m")
     pressure_angle: float = quantity("angle", math.radians(20.0), "reference pressure angle")
-    helix_angle: float = quantity("angle", 0.0, "helix angle (spur sets only: 0)")
+    helix_angle: float = quantity("angle", 0.0, "reference helix angle beta (0: a spur set; helical sets: the "
+                                  "six-DOF model, docs/planetary.md)")
+    pitch_plane: str = choice(("transverse", "normal"), "transverse", "plane of module and pressure angle (helical)")
+    hand: str = choice(("right", "left"), "right", "hand of the planets' helix (the sun the other, the ring the same)")
+    sun_hand: str | None = field(default=None, metadata={"doc": "hand of the sun (checked: the other hand than the "
+                                                                "planets'); default that"})
+    ring_hand: str | None = field(default=None, metadata={"doc": "hand of the ring (checked: the planets' hand); "
+                                                                 "default that"})
     center_distance: float | None = quantity("length", None, "operating centre distance sun-planet = planet-ring "
                                              "(the carrier radius); default the zero-backlash value")
     planet_angles: tuple[float, ...] | None = field(default=None, metadata={

@@ -34,24 +34,12 @@ from gearmj.model.schema import GearPair, PairGeometryInput, Support
 from gearmj.planetary.geometry import PlanetaryGeometry, planetary_geometry
 from gearmj.planetary.helical_lumped import HelicalPlanetary, MeshZone, OutOfPlane
 from gearmj.planetary.meshes import PlanetaryMeshes, planetary_meshes
-from gearmj.planetary.model import PlanetarySet, sun_pair
+from gearmj.planetary.model import Helix, PlanetarySet, sun_pair
 from gearmj.planetary.parameters import lumped_parameters
 
 HANDS = {"right": 1, "left": -1}
 #: largest reference helix angle accepted, rad
 MAX_HELIX = math.radians(45.0)
-
-
-@dataclass(frozen=True)
-class Helix:
-    """Reference helix angle beta (rad, 0 < beta <= 45 deg), the hand ("right" | "left") of each member and the
-    plane of the set's module and pressure angle ("transverse" | "normal", as ``pair.pitch_plane``)."""
-
-    angle: float
-    sun: str = "left"
-    planet: str = "right"
-    ring: str = "right"
-    pitch_plane: str = "transverse"
 
 
 def planet_hand(helix: Helix, prefix: str = "helix") -> int:
@@ -102,8 +90,9 @@ def transverse_set(pset: PlanetarySet, helix: Helix) -> PlanetarySet:
                                module=m_t, pressure_angle=alpha_t)
 
 
-def helical_sun_pair(pset: PlanetarySet, helix: Helix, center_distance: float) -> GearPair:
-    """The sun-planet mesh as a helical :class:`GearPair` (normal module, helix angle) at its operating point."""
+def helical_sun_pair(pset: PlanetarySet, helix: Helix, center_distance: float | None) -> GearPair:
+    """The sun-planet mesh as a helical :class:`GearPair` (the set's module plane and helix angle) at its operating
+    point (``center_distance`` None: the standard one)."""
     pair = sun_pair(pset, center_distance)
     return dataclasses.replace(pair, pair=PairGeometryInput(module=pset.module, pressure_angle=pset.pressure_angle,
                                                             center_distance=center_distance, helix_angle=helix.angle,
@@ -138,8 +127,11 @@ def _out_of_plane(support: Support, inertia: float, mass: float, zeta: float, la
     return OutOfPlane(inertia, axial, tilt, damping(axial, mass), damping(tilt, inertia))
 
 
-def helical_parameters(pset: PlanetarySet, helix: Helix) -> HelicalSet:
-    """The six-DOF model of ``pset`` with ``helix`` (module doc)."""
+def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> HelicalSet:
+    """The six-DOF model of ``pset`` with ``helix`` (default ``pset.helix``; module doc)."""
+    helix = helix or pset.helix
+    if helix is None:
+        raise ModelError("the set has no helix (helix_angle = 0): use gearmj.planetary.system for a spur set.")
     hand = planet_hand(helix)
     tset = transverse_set(pset, helix)
     geom = planetary_geometry(tset)
@@ -165,3 +157,23 @@ def helical_parameters(pset: PlanetarySet, helix: Helix) -> HelicalSet:
                               MeshZone(-(ring_geom.L_XD + ring_tangent), -(ring_geom.L_XA + ring_tangent),
                                        ring_helical.face_width))
     return HelicalSet(params, tset, geom, cycles, sun_helical, ring_helical, pair)
+
+
+def helix_summary(pset: PlanetarySet, geom: PlanetaryGeometry) -> dict:
+    """The helix of a set for ``gearmj info``: angles, hands, the transverse module, both meshes' face and total
+    contact ratios, the static axial force of each mesh W tan(beta_b) (W = T_s / (N r_bs), the transverse load) and
+    the sun's thrust N W tan(beta_b) (geometry only, SI and degrees)."""
+    helix = pset.helix
+    planet_hand(helix)
+    pair = helical_sun_pair(pset, helix, geom.center_distance)
+    sun = helical_geometry(pair)
+    ring = HelicalGeometry(geom.ring_mesh, sun.helix_angle, sun.base_helix_angle,
+                           min(pset.planet.face_width, pset.ring.face_width))
+    load = pset.operating.sun_torque / (pset.planets * geom.sun_mesh.pinion.base_radius)
+    axial = load * math.tan(sun.base_helix_angle)
+    return {"helix_angle_deg": math.degrees(helix.angle), "base_helix_angle_deg": math.degrees(sun.base_helix_angle),
+            "pitch_plane": helix.pitch_plane, "hands": {"sun": helix.sun, "planet": helix.planet, "ring": helix.ring},
+            "transverse_module_m": transverse_module(pset, helix)[0],
+            "face_contact_ratio": {"sun": sun.face_contact_ratio, "ring": ring.face_contact_ratio},
+            "total_contact_ratio": {"sun": sun.total_contact_ratio, "ring": ring.total_contact_ratio},
+            "axial_mesh_force_n": axial, "sun_thrust_n": pset.planets * axial}

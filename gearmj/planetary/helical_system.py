@@ -154,12 +154,12 @@ def output_rows(params: HelicalPlanetary, reduced: Reduction) -> dict:
     return outputs
 
 
-def helical_planetary_system(pset: PlanetarySet, helix: Helix, samples: int | None = None,
+def helical_planetary_system(pset: PlanetarySet, helix: Helix | None = None, samples: int | None = None,
                              helical: HelicalSet | None = None) -> HelicalPlanetaryLTV:
-    """The LTV system of the helical set ``pset`` over one carrier-frame mesh period (``samples`` default: the
-    table size ``stiffness.positions``)."""
+    """The LTV system of the helical set ``pset`` (``helix`` default: ``pset.helix``) over one carrier-frame mesh
+    period (``samples`` default: the table size ``stiffness.positions``)."""
     check_set(pset)
-    helical = helical_parameters(pset, helix) if helical is None else helical
+    helical = helical_parameters(pset, helix or pset.helix) if helical is None else helical
     params, geom = helical.params, helical.geometry
     samples = samples or pset.stiffness.positions
     direction = pset.operating.direction

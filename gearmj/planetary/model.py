@@ -74,6 +74,19 @@ class PlanetaryOperating:
     direction: int = 1
 
 
+@dataclass(frozen=True)
+class Helix:
+    """A helical set's reference helix angle beta (rad, 0 < beta <= 45 deg), the hand ("right" | "left") of each
+    member and the plane of the set's module and pressure angle ("transverse" | "normal", as ``pair.pitch_plane``);
+    checked by :func:`gearmj.planetary.helical_set.planet_hand`."""
+
+    angle: float
+    sun: str = "left"
+    planet: str = "right"
+    ring: str = "right"
+    pitch_plane: str = "transverse"
+
+
 @dataclass(frozen=True, kw_only=True)
 class PlanetarySet:
     """A spur planetary set: geometry, inertia, supports, operating point and mesh settings (SI)."""
@@ -93,6 +106,7 @@ class PlanetarySet:
     damping: DampingSettings = field(default_factory=DampingSettings)
     stiffness: StiffnessSettings = field(default_factory=StiffnessSettings)
     name: str = ""
+    helix: Helix | None = None                       # a helical set (gearmj.planetary.helical_set); None: spur
 
     @property
     def angles(self) -> tuple[float, ...]:

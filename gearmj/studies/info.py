@@ -232,7 +232,12 @@ def planetary_payload(part, cycles: int) -> dict:
     members = part.members
     rpm = 30 / math.pi
     along = math.copysign(rpm, members[part.input].speed)  # speeds signed along the input member's rotation
-    return {
+    helix = {}
+    if pset.helix is not None:
+        from gearmj.planetary.helical_set import helix_summary
+
+        helix = {"helix": helix_summary(pset, geom)}
+    return helix | {
         "name": part.name, "planets": part.planets, "sun_teeth": pset.sun.teeth, "planet_teeth": pset.planet.teeth,
         "ring_teeth": pset.ring.teeth, "planet_angles_rad": list(geom.planet_angles), "fixed": part.fixed,
         "output": part.output, "sun_shaft": part.sun_shaft, "output_shaft": part.output_shaft,

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearmj.errors import ModelError
 from gearmj.model.planetary import PlanetaryPart
 from gearmj.model.planetary_schema import MEMBERS
 from gearmj.model.train import GearTrain
@@ -153,6 +154,10 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     """The set ``part`` on the system's ``coordinates`` (``stations``: each shaft's first station hinge): its record,
     springs and meshes (module docstring). ``static`` = :func:`static_analysis` skips the stiffness analyses;
     ``laws=False`` leaves the mesh laws out (a scene)."""
+    if part.pset.helix is not None:
+        raise ModelError(f"planetary.{part.name}: a helical set is not part of the train system yet (its members "
+                         "have six degrees of freedom); it runs by itself with gearmj run on the lumped engine "
+                         "(docs/planetary.md, helical sets), and gearmj info describes it.")
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None
