@@ -5,6 +5,7 @@ stiffness against closed forms and against the 12-DOF helical pair, and the refu
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections import Counter
 
@@ -39,6 +40,12 @@ def helical_example(tilt: float = 1e7, pin_tilt: float = 1e7, fixed: str = "ring
         carrier=dataclasses.replace(pset.carrier, support=central),
         operating=dataclasses.replace(pset.operating, fixed=fixed),
         friction=dataclasses.replace(pset.friction, mu=mu))
+
+
+@functools.lru_cache(maxsize=None)
+def default_system(mu: float = 0.0):
+    """The example set's time-varying system (cached: several tests read it)."""
+    return helical_planetary_system(helical_example(mu=mu), Helix(BETA))
 
 
 def out_of_plane(shape: np.ndarray) -> np.ndarray:
@@ -114,7 +121,7 @@ def pitch_point_arms(geom, ring: bool, centroid: float) -> tuple[float, float]:
     return -r_bp * math.cos(alpha) - back * math.sin(alpha), r_bp * math.sin(alpha) - back * math.cos(alpha)
 
 
-@pytest.mark.parametrize("hand", ["right", "left"])
+@pytest.mark.parametrize("hand", ["right", pytest.param("left", marks=pytest.mark.slow)])
 def test_static_axial_and_tilting_loads_against_hand_statics(hand):
     """Star set (carrier held, so no frame terms), frictionless, tilts 1e13 N m/rad (uniform load over the face),
     200 N m on the sun, quasi-static at every sample of the time-varying system:
@@ -166,6 +173,7 @@ def test_static_axial_and_tilting_loads_against_hand_statics(hand):
         assert max(abs(central[3 * member + 1]), abs(central[3 * member + 2])) < 1e-9 * abs(moment_t)
 
 
+@pytest.mark.slow
 def test_unequal_spacing_loads_the_carrier_with_the_sum_of_the_pin_couples():
     """Planets at 0, 90, 200, 280 deg (28 + 80 = 108 teeth: every (z_s + z_r) psi / 2 pi integer): the pins' tilting
     couples no longer cancel, and the carrier's tilting bearing takes their vector sum (static, rigid tilts as
@@ -187,12 +195,13 @@ def test_unequal_spacing_loads_the_carrier_with_the_sum_of_the_pin_couples():
     assert np.allclose(carrier, -total, rtol=1e-9, atol=1e-9 * np.linalg.norm(total))
 
 
+@pytest.mark.slow
 def test_integer_face_contact_ratio_gives_a_constant_mesh_stiffness():
     """A helical mesh whose face contact ratio eps_beta is an integer has a constant total contact-line length
     (closed form: every line leaving the zone is replaced by one entering), so both the sun-planet and the internal
     ring-planet mesh stiffness are constant over the cycle (measured 1e-15), while at eps_beta = 0.5 they vary
     (> 5 %)."""
-    reference = helical_parameters(helical_example(), Helix(BETA)).sun_mesh
+    reference = default_system().helical.sun_mesh
     pitch, tan_b = reference.transverse.base_pitch, math.tan(reference.base_helix_angle)
     for ratio, constant in ((1.0, True), (0.5, False)):
         ltv = helical_planetary_system(helical_example(face=ratio * pitch / tan_b), Helix(BETA))
@@ -211,7 +220,7 @@ def test_time_averaged_meshes_are_the_zone_average_and_the_transverse_mean():
     k_t cos^2(beta_b) / cos^2(beta_b) = k_t, the helical pair's mean transverse stiffness (1e-6)."""
     from gearmj.planetary.helical_lumped import mean_mesh_stiffness
 
-    ltv = helical_planetary_system(helical_example(), Helix(BETA))
+    ltv = default_system()
     sampled = sum(mesh.stiffness for mesh in ltv.meshes).mean(axis=0)
     averaged = mean_mesh_stiffness(ltv.params)
     assert np.abs(sampled - averaged).max() < 2e-6 * np.abs(averaged).max()
@@ -244,7 +253,7 @@ def pair_transform(params, n: int) -> np.ndarray:
     return T
 
 
-@pytest.mark.parametrize("mu", [0.0, 0.06])
+@pytest.mark.parametrize("mu", [0.0, pytest.param(0.06, marks=pytest.mark.slow)])
 def test_sun_mesh_matches_the_12_dof_helical_pair_law(mu):
     """Consistency with a second implementation: planet 1's sun mesh K(t) (rows from the set's contact geometry)
     equals the 12-DOF helical pair law of the same sun-planet pair (He 6.8-6.22 in the pair's own frame,
@@ -252,7 +261,7 @@ def test_sun_mesh_matches_the_12_dof_helical_pair_law(mu):
     and without friction (measured 1e-16 relative)."""
     from gearmj.mesh.helical import mesh_stiffness_matrices, stiffness_density
 
-    ltv = helical_planetary_system(helical_example(mu=mu), Helix(BETA))
+    ltv = default_system(mu)
     helical, params = ltv.helical.sun_mesh, ltv.params
     samples = ltv.system.samples
     pitch = helical.transverse.base_pitch
@@ -267,7 +276,7 @@ def test_sun_mesh_matches_the_12_dof_helical_pair_law(mu):
 def test_slice_and_transverse_mean_stiffness_agree():
     """A second method for the mean mesh stiffness of the sun-planet mesh: the helical pair's slice method (used)
     against the transverse section's PEM + LTCA (the method the internal ring mesh uses): measured +1.6 %."""
-    hs = helical_parameters(helical_example(), Helix(BETA))
+    hs = default_system().helical
     transverse = float(hs.cycles.sun.stiffness.sum(0).mean())
     assert hs.params.planar.sun_mesh_stiffness == pytest.approx(transverse, rel=0.03)
 

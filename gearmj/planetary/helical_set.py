@@ -133,6 +133,14 @@ def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> Helica
     if helix is None:
         raise ModelError("the set has no helix (helix_angle = 0): use gearmj.planetary.system for a spur set.")
     hand = planet_hand(helix)
+    zeta = pset.damping.bearing_ratio
+    ring, carrier = pset.ring, pset.carrier
+    ring_tilt = ring.polar_inertia / 2 + ring.mass * ring.face_width**2 / 12
+    out = {"sun": _out_of_plane(pset.sun.support, diametral_inertia(pset.sun), pset.sun.mass, zeta, "sun"),
+           "ring": _out_of_plane(ring.support, ring_tilt, ring.mass, zeta, "ring"),
+           "carrier": _out_of_plane(carrier.support, carrier.polar_inertia / 2, carrier.mass, zeta, "carrier"),
+           "planet": _out_of_plane(pset.planet.support, diametral_inertia(pset.planet), pset.planet.mass, zeta,
+                                   "planet", finite=True)}
     tset = transverse_set(pset, helix)
     geom = planetary_geometry(tset)
     cycles = planetary_meshes(tset, geom)
@@ -142,14 +150,6 @@ def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> Helica
     ring_helical = HelicalGeometry(geom.ring_mesh, beta, beta_b, min(pset.planet.face_width, pset.ring.face_width))
     planar = dataclasses.replace(lumped_parameters(tset, cycles),
                                  sun_mesh_stiffness=mean_transverse_stiffness(pair, sun_helical))
-    zeta = pset.damping.bearing_ratio
-    ring, carrier = pset.ring, pset.carrier
-    ring_tilt = ring.polar_inertia / 2 + ring.mass * ring.face_width**2 / 12
-    out = {"sun": _out_of_plane(pset.sun.support, diametral_inertia(pset.sun), pset.sun.mass, zeta, "sun"),
-           "ring": _out_of_plane(ring.support, ring_tilt, ring.mass, zeta, "ring"),
-           "carrier": _out_of_plane(carrier.support, carrier.polar_inertia / 2, carrier.mass, zeta, "carrier"),
-           "planet": _out_of_plane(pset.planet.support, diametral_inertia(pset.planet), pset.planet.mass, zeta,
-                                   "planet", finite=True)}
     sun_geom, ring_geom = geom.sun_mesh, geom.ring_mesh
     ring_tangent = ring_geom.L_T
     params = HelicalPlanetary(planar, out["sun"], out["ring"], out["carrier"], out["planet"], beta_b, hand,

@@ -1,0 +1,92 @@
+"""Helical planetary sets in train files: ``gearmj info`` against closed forms, ``gearmj run`` of the bundled
+``planetary_helical`` against the periodic momentum balance and Parker's phasing rule, and the refusals."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from gearmj.cli import main
+from gearmj.errors import ModelError
+from gearmj.model.loader import load_train
+from gearmj.studies.run import RunOptions, run
+
+from conftest import MODELS
+
+HELICAL = MODELS / "planetary_helical.toml"
+#: the bundled set: normal module 2 mm, 20 deg normal pressure angle and helix, 28 sun teeth, 30 mm face, 4 planets
+M_N, ALPHA_N, BETA, Z_S, FACE, TORQUE = 2e-3, math.radians(20.0), math.radians(20.0), 28, 0.03, 200.0
+
+
+def closed_forms() -> dict:
+    """ISO 21771 helical relations: tan alpha_t = tan alpha_n / cos beta, tan beta_b = tan beta cos alpha_t, the sun's
+    base radius z m_n cos alpha_t / (2 cos beta), the face contact ratio b sin beta / (pi m_n), the thrust
+    T tan beta_b / r_bs."""
+    alpha_t = math.atan(math.tan(ALPHA_N) / math.cos(BETA))
+    beta_b = math.atan(math.tan(BETA) * math.cos(alpha_t))
+    r_bs = Z_S * M_N * math.cos(alpha_t) / (2 * math.cos(BETA))
+    return {"beta_b": beta_b, "face": FACE * math.sin(BETA) / (math.pi * M_N), "thrust": TORQUE * math.tan(beta_b) / r_bs}
+
+
+def test_info_gives_the_helix_against_iso_21771(capsys):
+    """Base helix angle, face contact ratio of both meshes and the sun's thrust as ISO 21771 gives them (1e-12)."""
+    assert main(["info", str(HELICAL), "--json"]) == 0
+    helix = json.loads(capsys.readouterr().out)["planetary"][0]["helix"]
+    expected = closed_forms()
+    assert math.radians(helix["base_helix_angle_deg"]) == pytest.approx(expected["beta_b"], rel=1e-12)
+    for mesh in ("sun", "ring"):
+        assert helix["face_contact_ratio"][mesh] == pytest.approx(expected["face"], rel=1e-12)
+    assert helix["sun_thrust_n"] == pytest.approx(expected["thrust"], rel=1e-12)
+    assert helix["hands"] == {"sun": "left", "planet": "right", "ring": "right"}
+
+
+@pytest.mark.slow
+def test_run_holds_the_mean_thrust_and_parkers_rule():
+    """The bundled set, frictionless, shot to its periodic steady state (2 s):
+
+    * the cycle mean of the sun's axial bearing force is T tan(beta_b) / r_bs (the periodic axial momentum of the
+      sun and the mean torque balance r_bs cos(beta_b) sum N = T; measured 5.7e-6, the linearised turning frame's
+      known 5.6e-6 of docs/planetary.md);
+    * the teeth are in phase (28 z_s / 4 integer): every harmonic excites only rotational-axial modes, so the sun's,
+      ring's and carrier's in-plane bearing forces and tilting moments cancel (Parker 2000, in three dimensions:
+      Eritenel & Parker 2009) to < 1e-9 of the sun's axial force, while the axial ones do not."""
+    train = load_train(HELICAL, ["friction.mu=0.0"])
+    result = run(train, "lumped", RunOptions())
+    thrust = closed_forms()["thrust"]
+    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=2e-5)
+    assert result.outputs["stage_ring_fz_n"].mean() == pytest.approx(-thrust, rel=2e-5)
+    table = result.harmonics
+    axial = np.abs(table["stage_sun_fz_n"]).max()
+    assert axial > 1.0
+    for member in ("sun", "ring", "carrier"):
+        for name in ("fx_n", "fy_n", "mx_nm", "my_nm"):
+            key = f"stage_{member}_{name}"
+            if key in table:
+                assert np.abs(table[key]).max() < 1e-9 * axial, key
+    assert result.max_floquet_multiplier < 1.0 and not result.warnings
+
+
+@pytest.mark.parametrize("setting, message", [
+    (['planetary.stage.sun_hand="right"'], "sun_hand = 'right' and planet_hand = 'right'"),
+    (['planetary.stage.ring_hand="left"'], "ring_hand = 'left' and planet_hand = 'right'"),
+    (['planetary.stage.helix_angle="-20 deg"'], "give the angle positive"),
+    (['planetary.stage.helix_angle="60 deg"'], r"outside \(0, 45\] deg"),
+    (['planetary.stage.planet.tangential_pin_errors=["5 um", "0 um", "0 um", "0 um"]'],
+     "pin position errors are not modelled in a helical set"),
+])
+def test_inconsistent_helical_files_are_refused(setting, message):
+    with pytest.raises(ModelError, match=message):
+        load_train(HELICAL, setting)
+
+
+def test_what_a_helical_set_does_not_run_is_refused(capsys):
+    """MuJoCo and every analysis that compiles the train system are refused with one sentence, exit 2."""
+    assert main(["run", str(HELICAL), "--engine", "mujoco"]) == 2
+    assert "runs on the lumped engine only" in capsys.readouterr().err
+    assert main(["compare", str(HELICAL)]) == 2
+    assert "is not part of the train system yet" in capsys.readouterr().err
+    with pytest.raises(ModelError, match="leave out --method"):
+        run(load_train(HELICAL), "lumped", RunOptions(method="time"))
