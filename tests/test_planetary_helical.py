@@ -302,3 +302,34 @@ def test_unsupported_options_are_refused():
     with pytest.raises(ModelError, match="planet.support: bearing_stiffness_z"):
         helical_parameters(dataclasses.replace(pset, planet=dataclasses.replace(pset.planet, support=rigid)),
                            Helix(BETA))
+
+
+@pytest.mark.slow
+def test_parkers_phasing_rule_holds_for_the_axial_and_tilting_loads():
+    """Sequentially phased 29/25/79 teeth, 4 planets, mu = 0.04, shot to the periodic steady state (phase A, 3 s):
+    Parker's (2000) rule in three dimensions (Eritenel & Parker 2009: rotational-axial and translational-tilting
+    modes take the roles of the planar rotational and translational ones). Mesh order l loads the sun's axial and
+    rotational coordinates only when z_s l / N is an integer (l = 4 here), its in-plane force and tilting moment only
+    when (z_s l +- 1) / N is (l odd), and neither at l = 2; the carrier likewise. The cancelled harmonics are
+    < 1e-7 of the largest of the same kind (measured: in-plane forces and tilting moments <= 1e-12, axial forces
+    <= 4.6e-10 (sun, ring) and 2.2e-9 (carrier): the round-off of a kN mean thrust against its N-size harmonics);
+    the loaded ones >= 8e-4."""
+    from gearmj.lumped.shooting import periodic_steady_state
+
+    pset = helical_example(mu=0.04, sun_teeth=29, planet_teeth=25, ring_teeth=79)
+    ltv = helical_planetary_system(pset, Helix(BETA))
+    steady = periodic_steady_state(ltv.system, 512)
+    q, rate = steady.trajectory.q[:-1], steady.trajectory.q_rate[:-1]
+
+    def harmonics(name: str) -> np.ndarray:
+        values = ltv.system.output(name, q, rate)
+        return np.abs(np.fft.rfft(values)[1:6]) / len(values)
+
+    for member in ("sun", "ring", "carrier"):
+        axial = harmonics(f"{member}_fz_n")
+        in_plane = np.maximum(harmonics(f"{member}_fx_n"), harmonics(f"{member}_fy_n"))
+        tilting = np.maximum(harmonics(f"{member}_mx_nm"), harmonics(f"{member}_my_nm"))
+        for values, loaded in ((axial, {4}), (in_plane, {1, 3, 5}), (tilting, {1, 3, 5})):
+            scale = values.max()
+            for order in range(1, 6):
+                assert (values[order - 1] > 1e-7 * scale) == (order in loaded), (member, order, values)

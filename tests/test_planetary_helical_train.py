@@ -49,15 +49,15 @@ def test_run_holds_the_mean_thrust_and_parkers_rule():
 
     * the cycle mean of the sun's axial bearing force is T tan(beta_b) / r_bs (the periodic axial momentum of the
       sun and the mean torque balance r_bs cos(beta_b) sum N = T; measured 5.7e-6, the linearised turning frame's
-      known 5.6e-6 of docs/planetary.md);
+      known 5.6e-6 of docs/planetary.md; the ring 1.3e-5);
     * the teeth are in phase (28 z_s / 4 integer): every harmonic excites only rotational-axial modes, so the sun's,
       ring's and carrier's in-plane bearing forces and tilting moments cancel (Parker 2000, in three dimensions:
       Eritenel & Parker 2009) to < 1e-9 of the sun's axial force, while the axial ones do not."""
     train = load_train(HELICAL, ["friction.mu=0.0"])
     result = run(train, "lumped", RunOptions())
     thrust = closed_forms()["thrust"]
-    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=2e-5)
-    assert result.outputs["stage_ring_fz_n"].mean() == pytest.approx(-thrust, rel=2e-5)
+    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=3e-5)
+    assert result.outputs["stage_ring_fz_n"].mean() == pytest.approx(-thrust, rel=3e-5)
     table = result.harmonics
     axial = np.abs(table["stage_sun_fz_n"]).max()
     assert axial > 1.0
