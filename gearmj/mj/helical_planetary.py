@@ -1,0 +1,183 @@
+"""MuJoCo model of a helical planetary star set (carrier held): six-DOF bodies and the contact-line mesh law.
+
+A consistency check of the six-DOF lumped model (:mod:`gearmj.planetary.helical_system`), not an engine path of
+``gearmj run``. Bodies: the sun, the ring and the carrier, each on three world slides, two tilting hinges (x, y) and
+its spin hinge (z, last, so the tilt axes stay in the housing frame); every planet a child body of the carrier at its
+pin, rotated by psi_n, on slides along its radius, tangent and axis, tilting hinges about the radius and the tangent
+and its spin hinge. Every bearing and pin is a joint spring and damper with the lumped model's values (a pin's
+joint coordinates are exactly the pin deflections of :func:`gearmj.planetary.helical_lumped.out_of_plane_rows` and
+:func:`gearmj.planetary.lumped.bearing_rows`). MuJoCo integrates the exact rigid-body motion, gyroscopic moments of
+the spinning members included, which the lumped model leaves out.
+
+Mesh law (``mjcb_passive``): the set's coordinates are q = A (qpos - nominal) with A the linear map of the joint
+deviations onto Lin & Parker's carrier-frame coordinates (u = r theta; a planet's absolute coordinates are its joint
+coordinates plus the carrier's motion at its pin), the nominal motion the spins at their kinematic speeds. The mesh
+loads Q = -(K(t) q + C(t) q'), the tables of all meshes summed and interpolated linearly in t / T as the lumped
+engine does, and the static forces F (the sun torque and the output's ideal reaction) enter as A^T (Q + F).
+Frictionless sets only: with friction the meshes take energy from the free rigid rotation, which MuJoCo integrates
+and the lumped model's reduction holds at its nominal speed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from gearmj.errors import ModelError
+from gearmj.planetary.helical_lumped import CENTRAL, central_index, planet_index, time_invariant_parts
+from gearmj.planetary.helical_system import HelicalPlanetaryLTV
+from gearmj.planetary.model import kinematics
+
+#: joints of a central member and of a planet, in the six coordinates' order
+CENTRAL_JOINTS = (("x", "slide", "1 0 0"), ("y", "slide", "0 1 0"), ("z", "slide", "0 0 1"),
+                  ("tx", "hinge", "1 0 0"), ("ty", "hinge", "0 1 0"), ("rot", "hinge", "0 0 1"))
+PLANET_JOINTS = (("radial", "slide", "1 0 0"), ("tangential", "slide", "0 1 0"), ("z", "slide", "0 0 1"),
+                 ("tr", "hinge", "1 0 0"), ("tt", "hinge", "0 1 0"), ("rot", "hinge", "0 0 1"))
+
+
+@dataclass
+class HelicalStarSet:
+    """The MuJoCo model of a star set and the map of its joints onto the lumped coordinates (module doc)."""
+
+    model: mujoco.MjModel
+    ltv: HelicalPlanetaryLTV
+    joint_map: np.ndarray        # A: (42, nv) joint deviations -> lumped coordinates
+    speeds: np.ndarray           # (nv,) nominal joint speeds, rad/s (0 for slides and tilts)
+    stiffness: np.ndarray        # (P, n, n) summed mesh stiffness over the period, lumped coordinates
+    damping: np.ndarray          # (P, n, n)
+    force: np.ndarray            # (n,) static forces, lumped coordinates
+
+    def coordinates(self, qpos: np.ndarray, qvel: np.ndarray, time: float) -> tuple[np.ndarray, np.ndarray]:
+        """(q, q') lumped coordinates of a MuJoCo state at ``time`` (s)."""
+        return self.joint_map @ (qpos - self.speeds * time), self.joint_map @ (qvel - self.speeds)
+
+    def passive(self, model, data) -> None:
+        """``mjcb_passive``: the mesh loads and static forces as generalized forces (module doc)."""
+        q, rate = self.coordinates(data.qpos, data.qvel, data.time)
+        count = self.stiffness.shape[0]
+        position = (data.time / self.ltv.system.period) % 1.0 * count
+        j0 = int(position) % count
+        w = position - math.floor(position)
+        j1 = (j0 + 1) % count
+        loads = -((1 - w) * self.stiffness[j0] + w * self.stiffness[j1]) @ q \
+            - ((1 - w) * self.damping[j0] + w * self.damping[j1]) @ rate
+        data.qfrc_passive[:] += self.joint_map.T @ (loads + self.force)
+
+
+def _body(name: str, joints, params_row, inertial: tuple[float, float, float], pos: str = "0 0 0",
+          euler: str = "0 0 0", children: str = "") -> str:
+    lines = [f'<body name="{name}" pos="{pos}" euler="{euler}">']
+    for (axis, kind, vector), (stiffness, damping) in zip(joints, params_row):
+        lines.append(f'<joint name="{name}_{axis}" type="{kind}" axis="{vector}" stiffness="{stiffness!r}" '
+                     f'damping="{damping!r}" limited="false"/>')
+    mass, tilt, polar = inertial
+    lines.append(f'<inertial pos="0 0 0" mass="{mass!r}" diaginertia="{tilt!r} {tilt!r} {polar!r}"/>')
+    return "\n".join(lines) + children + "</body>"
+
+
+def _finite(value: float) -> float:
+    if math.isinf(value):
+        raise ModelError("the MuJoCo star set needs every bearing finite (a rigid bearing has no joint to hold).")
+    return value
+
+
+def build_star_set(ltv: HelicalPlanetaryLTV, steps: int) -> HelicalStarSet:
+    """The MuJoCo model of ``ltv``'s set (carrier held, frictionless) with ``steps`` RK4 steps per mesh period."""
+    pset = ltv.helical.transverse
+    if pset.operating.fixed != "carrier" or pset.friction.mu != 0.0:
+        raise ModelError("the MuJoCo helical check takes a star set (carrier held) without friction (module doc).")
+    params = ltv.params
+    planar = params.planar
+    hold = {name: getattr(planar, name).torsional_stiffness for name in CENTRAL}
+    hold_damping = {name: getattr(planar, name).torsional_damping for name in CENTRAL}
+    bodies = {}
+    for name in CENTRAL:
+        member, out = getattr(planar, name), getattr(params, name)
+        r = member.radius
+        row = [(_finite(member.bearing_stiffness), member.bearing_damping)] * 2
+        row += [(_finite(out.axial_stiffness), out.axial_damping)] + [(_finite(out.tilt_stiffness), out.tilt_damping)] * 2
+        row += [(hold[name] * r * r, hold_damping[name] * r * r)]
+        bodies[name] = (row, (member.mass, out.diametral_inertia, member.rotational_mass * r * r))
+    planet, pin, r_bp = planar.planet, params.planet, planar.planet.radius
+    pin_row = [(planet.radial_stiffness, planet.radial_damping), (planet.tangential_stiffness, planet.tangential_damping),
+               (pin.axial_stiffness, pin.axial_damping), (pin.tilt_stiffness, pin.tilt_damping),
+               (pin.tilt_stiffness, pin.tilt_damping), (0.0, 0.0)]
+    r_c = planar.carrier.radius
+    children = "".join(_body(f"planet{n + 1}", PLANET_JOINTS, pin_row,
+                             (planet.mass, pin.diametral_inertia, planet.rotational_mass * r_bp * r_bp),
+                             pos=f"{r_c * math.cos(psi)!r} {r_c * math.sin(psi)!r} 0", euler=f"0 0 {psi!r}")
+                       for n, psi in enumerate(planar.planet_angles))
+    world = "".join(_body(name, CENTRAL_JOINTS, *bodies[name], children=children if name == "carrier" else "")
+                    for name in CENTRAL)
+    h = ltv.system.period / steps
+    xml = (f'<mujoco><compiler angle="radian"/><option timestep="{h!r}" integrator="RK4" gravity="0 0 0"/>'
+           f"<worldbody>{world}</worldbody></mujoco>")
+    model = mujoco.MjModel.from_xml_string(xml)
+    return HelicalStarSet(model, ltv, joint_map(ltv), nominal_speeds(ltv), sum(m.stiffness for m in ltv.meshes),
+                          sum(m.damping for m in ltv.meshes), ltv.reduction.balanced(time_invariant_parts(params)[3]
+                                                                                     + sun_torque(ltv)))
+
+
+def sun_torque(ltv: HelicalPlanetaryLTV) -> np.ndarray:
+    """The sun torque T_s / r_bs on u_s (lumped coordinates)."""
+    force = np.zeros(ltv.params.size)
+    force[central_index("sun") + 5] = ltv.helical.transverse.operating.sun_torque / ltv.params.planar.sun.radius
+    return force
+
+
+def joint_map(ltv: HelicalPlanetaryLTV) -> np.ndarray:
+    """A: lumped coordinates of the joint deviations in MuJoCo's order (sun, ring, carrier, planets; module doc)."""
+    params = ltv.params
+    planar, size = params.planar, params.size
+    A = np.zeros((size, size))
+    for name in CENTRAL:
+        i = central_index(name)
+        A[i:i + 5, i:i + 5] = np.eye(5)
+        A[i + 5, i + 5] = getattr(planar, name).radius
+    c, r_c, r_bp = central_index("carrier"), planar.carrier.radius, planar.planet.radius
+    for n, psi in enumerate(planar.planet_angles):
+        p, cos, sin = planet_index(n), math.cos(psi), math.sin(psi)
+        A[p:p + 5, p:p + 5] = np.eye(5)
+        A[p + 5, p + 5] = r_bp
+        A[p, c:c + 2] = cos, sin                                      # radial: + the carrier's translation
+        A[p + 1, c:c + 2] = -sin, cos
+        A[p + 1, c + 5] = r_c                                         # tangential: + r_c theta_c
+        A[p + 2, c + 2], A[p + 2, c + 3], A[p + 2, c + 4] = 1.0, r_c * sin, -r_c * cos
+        A[p + 3, c + 3], A[p + 3, c + 4] = cos, sin                   # tilts: + the carrier's tilt
+        A[p + 4, c + 3], A[p + 4, c + 4] = -sin, cos
+        A[p + 5, c + 5] = r_bp                                        # u_n: the carrier's rotation carries it
+    return A
+
+
+def nominal_speeds(ltv: HelicalPlanetaryLTV) -> np.ndarray:
+    """Nominal joint speeds: the sun's and the ring's spins and the planets' spins relative to the (held) carrier."""
+    pset = ltv.helical.transverse
+    speeds = kinematics(pset)
+    relative = speeds.relative(pset.sun.teeth, pset.planet.teeth, pset.ring.teeth)
+    out = np.zeros(ltv.params.size)
+    out[central_index("sun") + 5] = speeds.sun
+    out[central_index("ring") + 5] = speeds.ring
+    for n in range(ltv.params.planets):
+        out[planet_index(n) + 5] = relative["planet"]
+    return out
+
+
+def simulate(star: HelicalStarSet, q0: np.ndarray, rate0: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """(time (steps + 1,), lumped coordinates (steps + 1, n)) of MuJoCo from the lumped state (q0, rate0) at t = 0."""
+    data = mujoco.MjData(star.model)
+    inverse = np.linalg.inv(star.joint_map)
+    data.qpos[:] = inverse @ q0
+    data.qvel[:] = inverse @ rate0 + star.speeds
+    times, states = [0.0], [q0.copy()]
+    mujoco.set_mjcb_passive(star.passive)
+    try:
+        for _ in range(steps):
+            mujoco.mj_step(star.model, data)
+            times.append(data.time)
+            states.append(star.coordinates(data.qpos, data.qvel, data.time)[0])
+    finally:
+        mujoco.set_mjcb_passive(None)
+    return np.array(times), np.array(states)
