@@ -333,3 +333,19 @@ def test_parkers_phasing_rule_holds_for_the_axial_and_tilting_loads():
             scale = values.max()
             for order in range(1, 6):
                 assert (values[order - 1] > 1e-7 * scale) == (order in loaded), (member, order, values)
+
+
+@pytest.mark.parametrize("spin, frame", [(300.0, 0.0), (300.0, 80.0), (-200.0, 50.0), (0.0, 60.0)])
+def test_tilt_terms_give_the_rotor_whirl_seen_from_the_turning_frame(spin, frame):
+    """An axisymmetric member (J_d, J_p) on isotropic tilting springs k, spinning at s: in a fixed frame its whirl
+    frequencies are the roots of J_d w^2 - J_p s w - k = 0 (forward and backward whirl, the classic rotor result);
+    seen from a frame turning at Omega they are |w - Omega| (closed form; 1e-10)."""
+    from gearmj.planetary.helical_lumped import tilt_frame_terms
+
+    diametral, polar, k = 2e-4, 3e-4, 5e4
+    gyroscopic, stiffness = tilt_frame_terms(diametral, polar, spin, frame)
+    state = np.block([[np.zeros((2, 2)), np.eye(2)],
+                      [-(stiffness + k * np.eye(2)) / diametral, -gyroscopic / diametral]])
+    computed = np.sort(np.abs(np.linalg.eigvals(state).imag))[::2]
+    roots = np.roots([diametral, -polar * spin, -k])
+    assert np.allclose(computed, np.sort(np.abs(roots - frame)), rtol=1e-10)

@@ -1,8 +1,7 @@
 """MuJoCo vs the six-DOF lumped model of a helical star set: a labelled consistency check (plumbing, not physics).
 
-Both models are linear for a star set without friction (carrier held: no turning frame), but MuJoCo integrates the
-exact rigid-body motion with the gyroscopic moments of the spinning sun, ring and planets on their tilts, which the
-lumped model leaves out (docs/planetary.md). The difference therefore falls with the speed."""
+For a star set without friction (carrier held: no turning frame) the lumped model is linear; MuJoCo integrates the
+exact rigid-body motion of the deflected bodies, so the two differ by terms of the order of the deflections."""
 
 from __future__ import annotations
 
@@ -17,10 +16,11 @@ from gearmj.planetary.helical_system import helical_planetary_system
 from test_planetary_helical import BETA, helical_example
 
 
-def mesh_difference(rpm: float, steps: int) -> float:
+def mesh_difference(rpm: float, steps: int, torque: float = 200.0) -> float:
     """Largest difference of the eight mesh compressions (zone centres) over two periods of MuJoCo from the lumped
     periodic state, over each compression's swing."""
-    ltv = helical_planetary_system(helical_example(fixed="carrier", mu=0.0, sun_rpm=rpm), Helix(BETA))
+    pset = helical_example(fixed="carrier", mu=0.0, sun_rpm=rpm, sun_torque=torque)
+    ltv = helical_planetary_system(pset, Helix(BETA))
     steady = periodic_steady_state(ltv.system, steps)
     q, rate = ltv.full_state(steady.trajectory.q), ltv.full_state(steady.trajectory.q_rate)
     _, mujoco_q = simulate(build_star_set(ltv, steps), q[0], rate[0], 2 * steps)
@@ -33,8 +33,37 @@ def mesh_difference(rpm: float, steps: int) -> float:
 
 
 @pytest.mark.slow
-def test_mujoco_star_set_agrees_with_the_lumped_model_and_the_difference_falls_with_speed():
-    """Measured 9.8e-6 of the swing at 3000 rpm on the sun, 3.3e-6 at 1500 rpm (and 1.4e-6 at 1000 rpm, 2.5e-7 at
-    300 rpm): the gyroscopic moments MuJoCo has and the lumped model leaves out. Asserted < 3e-5 and falling."""
-    fast, slow = mesh_difference(3000.0, 512), mesh_difference(1500.0, 1024)
-    assert fast < 3e-5 and slow < 0.5 * fast
+def test_mujoco_star_set_agrees_with_the_lumped_model_to_the_order_of_the_deflections():
+    """3000 rpm on the sun: measured 2.7e-6 of the swing at 200 N m and 2.7e-8 at 2 N m. The difference is
+    proportional to the load, so it is MuJoCo's exact (nonlinear) kinematics of the deflected bodies against the
+    linear map of its joints onto the lumped coordinates; it was 9.8e-6 before the lumped model took the spins'
+    gyroscopic moments on the tilts (:func:`gearmj.planetary.helical_lumped.tilt_frame_terms`). Asserted < 1e-5 and
+    falling with the load (< 3e-2 of it at 1/100 of the torque)."""
+    loaded, light = mesh_difference(3000.0, 512), mesh_difference(3000.0, 512, torque=2.0)
+    assert loaded < 1e-5 and light < 3e-2 * loaded
+
+
+def test_the_gyroscopic_tilt_terms_are_mujocos_linearisation():
+    """Consistency: a spinning disc on tilting springs, MuJoCo's finite-difference linearisation of its tilt
+    accelerations at the spin s against :func:`tilt_frame_terms` at Omega = 0 (1e-8)."""
+    import mujoco
+
+    from gearmj.planetary.helical_lumped import tilt_frame_terms
+
+    diametral, polar, k, spin = 2.0, 3.0, 100.0, 5.0
+    model = mujoco.MjModel.from_xml_string(
+        f'<mujoco><option gravity="0 0 0"/><worldbody><body><joint type="hinge" axis="1 0 0" stiffness="{k}"/>'
+        f'<joint type="hinge" axis="0 1 0" stiffness="{k}"/><joint type="hinge" axis="0 0 1"/>'
+        f'<inertial pos="0 0 0" mass="1" diaginertia="{diametral} {diametral} {polar}"/></body></worldbody></mujoco>')
+    data = mujoco.MjData(model)
+
+    def acceleration(qvel):
+        data.qpos[:], data.qvel[:] = 0.0, qvel
+        mujoco.mj_forward(model, data)
+        return data.qacc[:2].copy()
+
+    eps, nominal = 1e-6, np.array([0.0, 0.0, spin])
+    rate = np.array([(acceleration(nominal + eps * e) - acceleration(nominal - eps * e)) / (2 * eps)
+                     for e in np.eye(3)[:2]]).T
+    gyroscopic, _ = tilt_frame_terms(diametral, polar, spin, 0.0)
+    assert np.allclose(-diametral * rate, gyroscopic, atol=1e-8 * polar * spin)

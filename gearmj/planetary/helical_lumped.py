@@ -46,8 +46,8 @@ Bearings: the planar ones (:func:`gearmj.planetary.lumped.bearing_rows`) plus, p
 and a tilting spring on each of tx, ty; per planet pin an axial spring z_n - (z_c + r_c (tx_c sin psi_n - ty_c
 cos psi_n)) and tilting springs tr_n - (tx_c cos psi_n + ty_c sin psi_n), tt_n - (-tx_c sin psi_n + ty_c cos
 psi_n). Frame terms: Lin & Parker's Coriolis, centripetal and housing-circulation terms on the in-plane
-translations, embedded from the planar model; the gyroscopic moments of the spinning members on their tilts
-(J_p Omega) are left out (small at gear speeds against the tilting stiffness, stated in docs/planetary.md).
+translations, embedded from the planar model, and on every member's tilts the gyroscopic moments of its spin and
+the turning frame's terms (:func:`tilt_frame_terms`).
 """
 
 from __future__ import annotations
@@ -97,7 +97,8 @@ class MeshZone:
 @dataclass(frozen=True)
 class HelicalPlanetary:
     """Parameters of the six-DOF model (module doc): the planar Lin & Parker parameters, the out-of-plane ones per
-    member, the base helix angle beta_b (rad), the planets' hand h (+1 right, -1 left) and both mesh zones."""
+    member, the base helix angle beta_b (rad), the planets' hand h (+1 right, -1 left), both mesh zones and each
+    member's absolute spin (rad/s in the sense of the sun's static torque, for the gyroscopic moments)."""
 
     planar: LumpedPlanetary
     sun: OutOfPlane
@@ -108,6 +109,7 @@ class HelicalPlanetary:
     hand: int
     sun_zone: MeshZone
     ring_zone: MeshZone
+    spins: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # absolute spin of sun, ring, carrier, planets
 
     @property
     def planets(self) -> int:
@@ -290,11 +292,45 @@ def mass_matrix(params: HelicalPlanetary) -> np.ndarray:
     return np.diag(diagonal)
 
 
+def tilt_frame_terms(diametral: float, polar: float, spin: float, frame: float) -> tuple[np.ndarray, np.ndarray]:
+    """(G, K) on the tilts (t_1, t_2) of an axisymmetric member spinning at ``spin`` (absolute, rad/s), written in
+    the frame turning at ``frame`` (rad/s) about the same axis: G = (2 J_d Omega - J_p s) J, K = (J_p s Omega -
+    J_d Omega^2) I, J = [[0, -1], [1, 0]].
+
+    Derivation: the inertial-frame tilt phi = t_1 + i t_2 of the member obeys J_d phi'' - i J_p s phi' = M (the
+    angular momentum J_d a x a' + J_p s a of the symmetry axis a = (t_2, -t_1, 1)); with phi = phi_r exp(i Omega t)
+    it becomes J_d phi_r'' + i (2 J_d Omega - J_p s) phi_r' + (J_p s Omega - J_d Omega^2) phi_r = M_r. At s = Omega
+    = 0 nothing is added; the translations' Coriolis and centripetal terms of Lin & Parker are the same form with
+    J_d -> m and J_p = 0."""
+    J = np.array([[0.0, -1.0], [1.0, 0.0]])
+    return (2 * diametral * frame - polar * spin) * J, (polar * spin * frame - diametral * frame**2) * np.eye(2)
+
+
+def gyroscopic_parts(params: HelicalPlanetary) -> tuple[np.ndarray, np.ndarray]:
+    """(C, K) of :func:`tilt_frame_terms` for every member: the spins' gyroscopic moments on the tilts and the
+    turning frame's terms (the tilt springs of the central members are isotropic, so the frame leaves them)."""
+    planar, frame = params.planar, params.planar.carrier_speed
+    C, K = np.zeros((params.size, params.size)), np.zeros((params.size, params.size))
+    members = [(central_index(name), getattr(params, name).diametral_inertia,
+                getattr(planar, name).rotational_mass * getattr(planar, name).radius ** 2, spin)
+               for name, spin in zip(CENTRAL, params.spins[:3])]
+    planet = planar.planet
+    members += [(planet_index(n), params.planet.diametral_inertia, planet.rotational_mass * planet.radius ** 2,
+                 params.spins[3]) for n in range(params.planets)]
+    for index, diametral, polar, spin in members:
+        g, k = tilt_frame_terms(diametral, polar, spin, frame)
+        C[index + 3:index + 5, index + 3:index + 5] += g
+        K[index + 3:index + 5, index + 3:index + 5] += k
+    return C, K
+
+
 def time_invariant_parts(params: HelicalPlanetary) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(M, C0, K0, F0): the planar parts (bearings, Coriolis, centripetal, circulation, preloads) embedded, plus
-    the axial and tilting springs."""
+    the axial and tilting springs and the tilts' gyroscopic and frame terms (:func:`gyroscopic_parts`)."""
     E = planar_embedding(params.planets)
     _, c_planar, k_planar, f_planar = planar_parts(params.planar)
     k_out, c_out = out_of_plane_matrices(params)
-    return mass_matrix(params), E @ c_planar @ E.T + c_out, E @ k_planar @ E.T + k_out, E @ f_planar
+    c_gyro, k_gyro = gyroscopic_parts(params)
+    return (mass_matrix(params), E @ c_planar @ E.T + c_out + c_gyro, E @ k_planar @ E.T + k_out + k_gyro,
+            E @ f_planar)
 

@@ -34,7 +34,7 @@ from gearmj.model.schema import GearPair, PairGeometryInput, Support
 from gearmj.planetary.geometry import PlanetaryGeometry, planetary_geometry
 from gearmj.planetary.helical_lumped import HelicalPlanetary, MeshZone, OutOfPlane
 from gearmj.planetary.meshes import PlanetaryMeshes, planetary_meshes
-from gearmj.planetary.model import Helix, PlanetarySet, sun_pair
+from gearmj.planetary.model import Helix, PlanetarySet, kinematics, sun_pair
 from gearmj.planetary.parameters import lumped_parameters
 
 HANDS = {"right": 1, "left": -1}
@@ -152,10 +152,13 @@ def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> Helica
                                  sun_mesh_stiffness=mean_transverse_stiffness(pair, sun_helical))
     sun_geom, ring_geom = geom.sun_mesh, geom.ring_mesh
     ring_tangent = ring_geom.L_T
+    speeds = kinematics(tset)
+    spins = (speeds.sun, speeds.ring, speeds.carrier,
+             speeds.carrier + speeds.relative(pset.sun.teeth, pset.planet.teeth, pset.ring.teeth)["planet"])
     params = HelicalPlanetary(planar, out["sun"], out["ring"], out["carrier"], out["planet"], beta_b, hand,
                               MeshZone(sun_geom.L_XA, sun_geom.L_XD, sun_helical.face_width),
                               MeshZone(-(ring_geom.L_XD + ring_tangent), -(ring_geom.L_XA + ring_tangent),
-                                       ring_helical.face_width))
+                                       ring_helical.face_width), spins)
     return HelicalSet(params, tset, geom, cycles, sun_helical, ring_helical, pair)
 
 
