@@ -6,8 +6,8 @@ its spin hinge (z, last, so the tilt axes stay in the housing frame); every plan
 pin, rotated by psi_n, on slides along its radius, tangent and axis, tilting hinges about the radius and the tangent
 and its spin hinge. Every bearing and pin is a joint spring and damper with the lumped model's values (a pin's
 joint coordinates are exactly the pin deflections of :func:`gearmj.planetary.helical_lumped.out_of_plane_rows` and
-:func:`gearmj.planetary.lumped.bearing_rows`). MuJoCo integrates the exact rigid-body motion, gyroscopic moments of
-the spinning members included, which the lumped model leaves out.
+:func:`gearmj.planetary.lumped.bearing_rows`). MuJoCo integrates the exact rigid-body motion of the deflected
+bodies; the lumped model is its linearisation (the spins' gyroscopic moments on the tilts included).
 
 Mesh law (``mjcb_passive``): the set's coordinates are q = A (qpos - nominal) with A the linear map of the joint
 deviations onto Lin & Parker's carrier-frame coordinates (u = r theta; a planet's absolute coordinates are its joint
