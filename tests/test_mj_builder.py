@@ -21,7 +21,8 @@ from gearmj.system import compile_system
 
 from conftest import MODELS, ROOT
 
-MODEL_FILES = sorted(MODELS.glob("*.toml"))
+#: every bundled model with a train system (a helical planetary set has none yet: docs/planetary.md, helical sets)
+MODEL_FILES = sorted(p for p in MODELS.glob("*.toml") if p.stem != "planetary_helical")
 
 
 @pytest.fixture(scope="module", params=MODEL_FILES, ids=lambda p: p.stem)
