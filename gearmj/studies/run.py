@@ -94,10 +94,11 @@ def run(model: GearPair | GearTrain, engine: str | None = None, options: RunOpti
     engine = train.solver.engine if engine is None else engine
     if engine not in ENGINES:
         raise ModelError(f"engine = {engine!r} is not one of {', '.join(ENGINES)}.")
-    from gearmj.planetary.helical_run import helical_part, run_helical_set
+    if train.planetary:  # a helical planetary set runs its own six-DOF model (docs/planetary.md)
+        from gearmj.planetary.helical_run import helical_part, run_helical_set
 
-    if helical_part(train) is not None:  # a helical planetary set: its own six-DOF model (docs/planetary.md)
-        return run_helical_set(train, engine, options)
+        if helical_part(train) is not None:
+            return run_helical_set(train, engine, options)
     if options.drive not in DRIVES:
         raise ModelError(f"drive = {options.drive!r} is not one of {', '.join(DRIVES)}.")
     refuse(options.unused_by(engine), f"the {engine} engine")
