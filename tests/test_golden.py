@@ -30,6 +30,8 @@ from gearmj.cli import main
 GOLDEN = Path(__file__).parent / "golden"
 RTOL, LIST_ATOL = 1e-6, 1e-9
 _NUMBER = re.compile(r"[-+]?\d+\.?\d*(?:[eE][-+]?\d+)?")
+#: runs over 1 s (the six-DOF helical planetary set's shooting, 2 s) are slow
+SLOW_RUNS = {("planetary_helical", "run")}
 CASES = [(m.name, command) for m in bundled_models() for command in ("info", "run")] + \
         [(m.name, "stiffness") for m in bundled_models() if m.kind != "gear train"]
 
@@ -101,7 +103,8 @@ def compare_run(value: dict, golden: dict, where: str) -> None:
     compare(strip(value), strip(golden), where)
 
 
-@pytest.mark.parametrize("name, command", CASES, ids=[f"{n}-{c}" for n, c in CASES])
+@pytest.mark.parametrize("name, command", [pytest.param(*case, marks=pytest.mark.slow) if case in SLOW_RUNS else case
+                                           for case in CASES], ids=[f"{n}-{c}" for n, c in CASES])
 def test_cli_json_of_the_bundled_models_is_unchanged(name, command, capsys):
     assert main([command, name, "--json", "-q"]) == 0
     payload = json.loads(capsys.readouterr().out)

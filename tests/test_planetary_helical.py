@@ -258,7 +258,7 @@ def test_sun_mesh_matches_the_12_dof_helical_pair_law(mu):
     """Consistency with a second implementation: planet 1's sun mesh K(t) (rows from the set's contact geometry)
     equals the 12-DOF helical pair law of the same sun-planet pair (He 6.8-6.22 in the pair's own frame,
     :func:`gearmj.mesh.helical.mesh_stiffness_matrices`) mapped onto the set's coordinates, at every sample, with
-    and without friction (measured 1e-16 relative)."""
+    and without friction (measured 9e-16 relative)."""
     from gearmj.mesh.helical import mesh_stiffness_matrices, stiffness_density
 
     ltv = default_system(mu)
