@@ -90,3 +90,36 @@ def test_what_a_helical_set_does_not_run_is_refused(capsys):
     assert "is not part of the train system yet" in capsys.readouterr().err
     with pytest.raises(ModelError, match="leave out --method"):
         run(load_train(HELICAL), "lumped", RunOptions(method="time"))
+
+
+def arrangement(tmp_path, held: str):
+    """The bundled file driven at the carrier with 800 N m at 800 rpm: a step-up stage (ring held, sun out, the set
+    running backwards) or, with ``held = "sun"``, an overdrive (sun held, ring out)."""
+    text = HELICAL.read_text().replace('[drive]\nshaft = "input"\ntorque = "200 N*m"\nspeed = "3000 rpm"',
+                                       '[drive]\nshaft = "output"\ntorque = "800 N*m"\nspeed = "800 rpm"')
+    text = text.replace('[load.output]\nshaft = "output"', '[load.out]\nshaft = "input"')
+    if held == "sun":
+        text = text.replace('[planetary.stage.sun]\nshaft = "input"',
+                            '[planetary.stage.sun]\nfixed = true\ntorsional_stiffness = "1e6 N*m/rad"')
+        text = text.replace('[planetary.stage.ring]\nfixed = true\ntorsional_stiffness = "1.890625e7 N*m/rad"',
+                            '[planetary.stage.ring]\nshaft = "input"')
+    path = tmp_path / f"helical_{held}.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("held", ["ring", "sun"])
+def test_carrier_driven_arrangements_carry_the_willis_sun_torque_as_thrust(tmp_path, held):
+    """Carrier in at 800 N m (frictionless): the ring-held step-up stage runs the forward set backwards, the sun-held
+    overdrive forwards; in both the sun's static torque is Willis' 800 z_s / (z_s + z_r) and its bearing's mean
+    axial force T_s tan(beta_b) / r_bs, with the sign of the sun-driven set (the same flanks are loaded). Measured
+    -5.2e-6 (step-up) and 1.7e-5 (sun held): the turning frame's linearisation, as above; asserted 1e-4."""
+    train = load_train(arrangement(tmp_path, held), ["friction.mu=0.0"])
+    part = train.planetary["stage"]
+    assert part.pset.operating.direction == (-1 if held == "ring" else 1)
+    assert part.pset.operating.sun_torque == pytest.approx(800.0 * Z_S / (Z_S + 80), rel=1e-12)
+    result = run(train, "lumped", RunOptions())
+    thrust = closed_forms()["thrust"] * part.pset.operating.sun_torque / TORQUE
+    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=1e-4)
+    assert result.max_floquet_multiplier < 1.0
