@@ -123,3 +123,32 @@ def test_carrier_driven_arrangements_carry_the_willis_sun_torque_as_thrust(tmp_p
     thrust = closed_forms()["thrust"] * part.pset.operating.sun_torque / TORQUE
     assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=1e-4)
     assert result.max_floquet_multiplier < 1.0
+
+
+def test_campbell_of_the_helical_set():
+    """``gearmj campbell`` of the bundled helical set (carrier frame, gyroscopic tilt terms, six DOF):
+
+    * the first mesh order is z_s z_r / (z_s + z_r) = 20.7407 sun-shaft orders (Willis; 1e-12);
+    * gyroscopic systems (skew G): the degenerate translational-tilting pairs split in proportion to the speed,
+      simple modes move at second order: doubling the speed from 3 % to 6 % of the bundled one doubles every pair's
+      split (measured 2 +- 1.2e-5) and quadruples every simple mode's shift (4 +- 8.6e-4; both asserted 1e-3;
+      simple modes that move less than 1e-9, round-off, are left out)."""
+    from gearmj.planetary.helical_campbell import at_speed, gyroscopic_frequencies, helical_campbell
+    from gearmj.planetary.helical_set import helical_parameters
+
+    train = load_train(HELICAL)
+    diagram, labels = helical_campbell(train, np.array([100.0, 200.0]), 1)
+    assert diagram.orders[0] == pytest.approx(Z_S * 80 / (Z_S + 80), rel=1e-12) and labels[0] == "stage mesh order 1"
+    params = helical_parameters(train.planetary["stage"].pset).params
+    rest = gyroscopic_frequencies(at_speed(params, 0.0))
+    small, double = (gyroscopic_frequencies(at_speed(params, f)) for f in (0.03, 0.06))
+    paired = np.isclose(rest[1:], rest[:-1], rtol=1e-7)
+    pairs = [i for i in np.flatnonzero(paired)]
+    simple = [i for i in range(rest.size) if not (paired[i - 1] if i > 0 else False) and not (i < paired.size and paired[i])]
+    assert len(pairs) == 12 and len(simple) == rest.size - 24
+    for i in pairs:
+        assert (double[i + 1] - double[i]) / (small[i + 1] - small[i]) == pytest.approx(2.0, rel=1e-3)
+    moved = [i for i in simple if abs(small[i] - rest[i]) > 1e-9 * rest[i]]   # the others: round-off (< 1e-11)
+    assert len(moved) >= len(simple) - 4
+    for i in moved:
+        assert (double[i] - rest[i]) / (small[i] - rest[i]) == pytest.approx(4.0, rel=1e-3)

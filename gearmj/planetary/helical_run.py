@@ -13,7 +13,8 @@ Outputs, prefixed ``<set>_``: the system's (:mod:`gearmj.planetary.helical_syste
 tilting moments, pin axial forces and couples, mesh compressions) and each mesh's total normal load
 ``<set>_sun_planet<n>_normal_n`` / ``<set>_ring_planet<n>_normal_n``; harmonics at the carrier-frame mesh orders.
 Everything else is refused with one sentence: MuJoCo, other stages or several sets, time integration, a motor drive,
-and (by :func:`gearmj.system.planetary.compile_set`) every analysis that compiles the train system.
+and (by :func:`gearmj.system.planetary.compile_set`) every analysis that compiles the train system (``gearmj
+campbell`` has its own path: :mod:`gearmj.planetary.helical_campbell`).
 """
 
 from __future__ import annotations

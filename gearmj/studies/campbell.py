@@ -114,6 +114,13 @@ def campbell_result(model: GearPair | GearTrain, speeds: np.ndarray | None = Non
     """The Campbell diagram of ``model`` at drive ``speeds`` (rad/s; default :func:`default_speeds`) with mesh orders
     1..``mesh_orders`` of every mesh and every shaft's first order."""
     train = as_train(model)
+    if train.planetary:  # a helical planetary set: its six-DOF model (gearmj.planetary.helical_campbell)
+        from gearmj.planetary.helical_campbell import helical_campbell
+        from gearmj.planetary.helical_run import helical_part
+
+        if helical_part(train) is not None:
+            diagram, labels = helical_campbell(train, speeds, mesh_orders, dof)
+            return CampbellResult(diagram, tuple(labels), 6)
     orders, labels = campbell_orders(train, dof, mesh_orders)
     return CampbellResult(campbell_diagram(train, speeds, orders, dof), tuple(labels),
                           train.solver.dof if dof is None else dof)
