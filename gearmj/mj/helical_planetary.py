@@ -22,14 +22,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from gearmj.errors import ModelError
 from gearmj.planetary.helical_lumped import CENTRAL, central_index, planet_index, time_invariant_parts
-from gearmj.planetary.helical_system import HelicalPlanetaryLTV
 from gearmj.planetary.model import kinematics
+
+if TYPE_CHECKING:  # the engines do not import each other: the lumped system is built by the caller
+    from gearmj.planetary.helical_system import HelicalPlanetaryLTV
 
 #: joints of a central member and of a planet, in the six coordinates' order
 CENTRAL_JOINTS = (("x", "slide", "1 0 0"), ("y", "slide", "0 1 0"), ("z", "slide", "0 0 1"),
