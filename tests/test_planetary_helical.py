@@ -349,3 +349,31 @@ def test_tilt_terms_give_the_rotor_whirl_seen_from_the_turning_frame(spin, frame
     computed = np.sort(np.abs(np.linalg.eigvals(state).imag))[::2]
     roots = np.roots([diametral, -polar * spin, -k])
     assert np.allclose(computed, np.sort(np.abs(roots - frame)), rtol=1e-10)
+
+
+@pytest.mark.parametrize("central", ["sun", "ring"])
+def test_spur_limit_rows_are_lin_parkers_delta_and_hes_friction_rows(central):
+    """beta_b = 0, mid-plane: the compression row of each mesh at any roll is Lin & Parker's delta row and the
+    friction row is the planar model's He friction row h = h0 + X pinion_arm_row + X_g gear_arm_row (validated there
+    by the friction power balance), with the arms of the mesh tables: X from the pinion's tangency point (the sun,
+    resp. the planet), the gear's arm L_XY - X on the planet, -(X + L_T) on the ring (1e-15)."""
+    from gearmj.planetary.helical_lumped import mesh_geometry, planar_embedding, point_rows
+    from gearmj.planetary.lumped import mesh_rows
+
+    params = lin_parker_helical(4, 0.0)
+    E = planar_embedding(4)
+    for n in range(4):
+        planar = mesh_rows(params.planar, n, central)
+        psi_m, radius, distance, _ = mesh_geometry(params, n, central)
+        alpha = params.planar.sun_pressure_angle if central == "sun" else params.planar.ring_pressure_angle
+        along = distance * math.sin(alpha)                    # L_XY (sun mesh) or L_T (ring mesh)
+        for roll in (-0.02, 0.004, 0.013):
+            h, f = point_rows(params, n, central, roll, 0.0)
+            if central == "sun":
+                pinion_arm, gear_arm = roll, along - roll
+            else:
+                x = -roll - along                               # the planet's roll X: l = -(X + L_T)
+                pinion_arm, gear_arm = x, -(x + along)
+            friction = planar.h0 + pinion_arm * planar.pinion_arm_row + gear_arm * planar.gear_arm_row
+            assert np.allclose(h, E @ planar.g, atol=1e-15)
+            assert np.allclose(f, E @ friction, atol=1e-14)
