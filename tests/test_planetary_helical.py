@@ -121,7 +121,8 @@ def pitch_point_arms(geom, ring: bool, centroid: float) -> tuple[float, float]:
     return -r_bp * math.cos(alpha) - back * math.sin(alpha), r_bp * math.sin(alpha) - back * math.cos(alpha)
 
 
-@pytest.mark.parametrize("hand", ["right", pytest.param("left", marks=pytest.mark.slow)])
+@pytest.mark.slow
+@pytest.mark.parametrize("hand", ["right", "left"])
 def test_static_axial_and_tilting_loads_against_hand_statics(hand):
     """Star set (carrier held, so no frame terms), frictionless, tilts 1e13 N m/rad (uniform load over the face),
     200 N m on the sun, quasi-static at every sample of the time-varying system:
