@@ -378,3 +378,41 @@ def test_spur_limit_rows_are_lin_parkers_delta_and_hes_friction_rows(central):
             friction = planar.h0 + pinion_arm * planar.pinion_arm_row + gear_arm * planar.gear_arm_row
             assert np.allclose(h, E @ planar.g, atol=1e-15)
             assert np.allclose(f, E @ friction, atol=1e-14)
+
+
+@pytest.mark.parametrize("central", ["sun", "ring"])
+def test_friction_rows_oppose_the_sliding_of_the_nominal_motion(central):
+    """Every contact point of both meshes, across the zone and the face: the friction row's power on the nominal
+    motion (carrier frame: the sun, planets and ring turning at their relative speeds) is -mu |X - X_P| g, the
+    sliding speed of He 2.10 with the gradient g = |Omega_s| (1 + r_bs / r_bp) on the sun mesh and |Omega_p|
+    (1 - r_bp / r_br) on the internal mesh (concave ring flank, same-sense rolling): friction opposes sliding,
+    zero at the pitch line, independent of the axial position (closed form; 1e-12)."""
+    from gearmj.planetary.helical_lumped import affine_rows, central_index, mesh_geometry, planet_index, zone
+
+    ltv = default_system()
+    params = ltv.params
+    planar = params.planar
+    pset = ltv.helical.transverse
+    from gearmj.planetary.model import kinematics
+
+    rel = kinematics(pset).relative(pset.sun.teeth, pset.planet.teeth, pset.ring.teeth)
+    velocity = np.zeros(params.size)
+    velocity[central_index("sun") + 5] = planar.sun.radius * rel["sun"]
+    velocity[central_index("ring") + 5] = planar.ring.radius * rel["ring"]
+    for n in range(params.planets):
+        velocity[planet_index(n) + 5] = planar.planet.radius * rel["planet"]
+    area = zone(params, central)
+    rolls = np.linspace(area.start, area.end, 41)
+    for n in range(params.planets):
+        rows = affine_rows(params, n, central)
+        _, radius, distance, _ = mesh_geometry(params, n, central)
+        if central == "sun":
+            x, pitch = rolls, planar.sun.radius * math.tan(planar.sun_pressure_angle)
+            gradient = abs(rel["sun"]) * (1 + planar.sun.radius / planar.planet.radius)
+        else:
+            x = -rolls - distance * math.sin(planar.ring_pressure_angle)
+            pitch = planar.planet.radius * math.tan(planar.ring_pressure_angle)
+            gradient = abs(rel["planet"]) * (1 - planar.planet.radius / planar.ring.radius)
+        for z in (-0.5 * area.face_width, 0.0, 0.5 * area.face_width):
+            power = np.sign(x - pitch) * (rows.friction(rolls, np.full_like(rolls, z)) @ velocity)
+            assert np.allclose(power, -np.abs(x - pitch) * gradient, atol=1e-12 * gradient * area.face_width)
