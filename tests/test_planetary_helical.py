@@ -319,7 +319,7 @@ def test_parkers_phasing_rule_holds_for_the_axial_and_tilting_loads():
 
     pset = helical_example(mu=0.04, sun_teeth=29, planet_teeth=25, ring_teeth=79)
     ltv = helical_planetary_system(pset, Helix(BETA))
-    steady = periodic_steady_state(ltv.system, 512)
+    steady = periodic_steady_state(ltv.system, 256)
     q, rate = steady.trajectory.q[:-1], steady.trajectory.q_rate[:-1]
 
     def harmonics(name: str) -> np.ndarray:

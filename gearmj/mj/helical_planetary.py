@@ -1,4 +1,4 @@
-"""MuJoCo model of a helical planetary star set (carrier held): six-DOF bodies and the contact-line mesh law.
+"""MuJoCo model of a helical planetary set (ring or carrier held): six-DOF bodies and the contact-line mesh law.
 
 A consistency check of the six-DOF lumped model (:mod:`gearmj.planetary.helical_system`), not an engine path of
 ``gearmj run``. Bodies: the sun, the ring and the carrier, each on three world slides, two tilting hinges (x, y) and
@@ -9,11 +9,13 @@ joint coordinates are exactly the pin deflections of :func:`gearmj.planetary.hel
 :func:`gearmj.planetary.lumped.bearing_rows`). MuJoCo integrates the exact rigid-body motion of the deflected
 bodies; the lumped model is its linearisation (the spins' gyroscopic moments on the tilts included).
 
-Mesh law (``mjcb_passive``): the set's coordinates are q = A (qpos - nominal) with A the linear map of the joint
+Mesh law (``mjcb_passive``): the set's coordinates are q = A B(t) (qpos - nominal) with A the linear map of the joint
 deviations onto Lin & Parker's carrier-frame coordinates (u = r theta; a planet's absolute coordinates are its joint
-coordinates plus the carrier's motion at its pin), the nominal motion the spins at their kinematic speeds. The mesh
+coordinates plus the carrier's motion at its pin), B(t) the turn of the central members' world translations and
+tilts by -Omega_c t into the carrier frame, the nominal motion the spins at their kinematic speeds. The frame's
+Coriolis, centripetal and gyroscopic effects and the planets' centrifugal force are MuJoCo's own multibody dynamics. The mesh
 loads Q = -(K(t) q + C(t) q'), the tables of all meshes summed and interpolated linearly in t / T as the lumped
-engine does, and the static forces F (the sun torque and the output's ideal reaction) enter as A^T (Q + F).
+engine does, and the static forces F (the sun torque and the output's ideal reaction) enter as (A B)^T (Q + F).
 Frictionless sets only: with friction the meshes take energy from the free rigid rotation, which MuJoCo integrates
 and the lumped model's reduction holds at its nominal speed.
 """
@@ -28,7 +30,7 @@ import mujoco
 import numpy as np
 
 from gearmj.errors import ModelError
-from gearmj.planetary.helical_lumped import CENTRAL, central_index, planet_index, time_invariant_parts
+from gearmj.planetary.helical_lumped import CENTRAL, central_index, planet_index
 from gearmj.planetary.model import kinematics
 
 if TYPE_CHECKING:  # the engines do not import each other: the lumped system is built by the caller
@@ -42,20 +44,36 @@ PLANET_JOINTS = (("radial", "slide", "1 0 0"), ("tangential", "slide", "0 1 0"),
 
 
 @dataclass
-class HelicalStarSet:
-    """The MuJoCo model of a star set and the map of its joints onto the lumped coordinates (module doc)."""
+class HelicalMujocoSet:
+    """The MuJoCo model of a set and the map of its joints onto the lumped coordinates (module doc)."""
 
     model: mujoco.MjModel
     ltv: HelicalPlanetaryLTV
-    joint_map: np.ndarray        # A: (42, nv) joint deviations -> lumped coordinates
+    joint_map: np.ndarray        # A: (42, nv) joint deviations (world axes) -> lumped coordinates at t = 0
     speeds: np.ndarray           # (nv,) nominal joint speeds, rad/s (0 for slides and tilts)
     stiffness: np.ndarray        # (P, n, n) summed mesh stiffness over the period, lumped coordinates
     damping: np.ndarray          # (P, n, n)
     force: np.ndarray            # (n,) static forces, lumped coordinates
+    frame_speed: float = 0.0     # Omega_c, rad/s: the central members' world joints turned into the carrier frame
+
+    def frame(self, time: float) -> tuple[np.ndarray, np.ndarray]:
+        """(B, B'): the central members' world x, y and tilts turned by -Omega_c t into the carrier frame."""
+        B, rate = np.eye(self.joint_map.shape[1]), np.zeros((self.joint_map.shape[1],) * 2)
+        angle = self.frame_speed * time
+        c, s = math.cos(angle), math.sin(angle)
+        turn = np.array([[c, s], [-s, c]])
+        turn_rate = self.frame_speed * np.array([[-s, c], [-c, -s]])
+        for name in CENTRAL:
+            for start in (central_index(name), central_index(name) + 3):
+                B[start:start + 2, start:start + 2] = turn
+                rate[start:start + 2, start:start + 2] = turn_rate
+        return B, rate
 
     def coordinates(self, qpos: np.ndarray, qvel: np.ndarray, time: float) -> tuple[np.ndarray, np.ndarray]:
         """(q, q') lumped coordinates of a MuJoCo state at ``time`` (s)."""
-        return self.joint_map @ (qpos - self.speeds * time), self.joint_map @ (qvel - self.speeds)
+        B, rate = self.frame(time)
+        deviation = qpos - self.speeds * time
+        return self.joint_map @ B @ deviation, self.joint_map @ (B @ (qvel - self.speeds) + rate @ deviation)
 
     def passive(self, model, data) -> None:
         """``mjcb_passive``: the mesh loads and static forces as generalized forces (module doc)."""
@@ -67,7 +85,7 @@ class HelicalStarSet:
         j1 = (j0 + 1) % count
         loads = -((1 - w) * self.stiffness[j0] + w * self.stiffness[j1]) @ q \
             - ((1 - w) * self.damping[j0] + w * self.damping[j1]) @ rate
-        data.qfrc_passive[:] += self.joint_map.T @ (loads + self.force)
+        data.qfrc_passive[:] += (self.joint_map @ self.frame(data.time)[0]).T @ (loads + self.force)
 
 
 def _body(name: str, joints, params_row, inertial: tuple[float, float, float], pos: str = "0 0 0",
@@ -87,11 +105,12 @@ def _finite(value: float) -> float:
     return value
 
 
-def build_star_set(ltv: HelicalPlanetaryLTV, steps: int) -> HelicalStarSet:
-    """The MuJoCo model of ``ltv``'s set (carrier held, frictionless) with ``steps`` RK4 steps per mesh period."""
+def build_mujoco_set(ltv: HelicalPlanetaryLTV, steps: int) -> HelicalMujocoSet:
+    """The MuJoCo model of ``ltv``'s set (ring or carrier held, frictionless) with ``steps`` RK4 steps per mesh period."""
     pset = ltv.helical.transverse
-    if pset.operating.fixed != "carrier" or pset.friction.mu != 0.0:
-        raise ModelError("the MuJoCo helical check takes a star set (carrier held) without friction (module doc).")
+    if pset.operating.fixed == "sun" or pset.friction.mu != 0.0:
+        raise ModelError("the MuJoCo helical check takes a set with the ring or the carrier held, without friction "
+                         "(module doc).")
     params = ltv.params
     planar = params.planar
     hold = {name: getattr(planar, name).torsional_stiffness for name in CENTRAL}
@@ -119,9 +138,9 @@ def build_star_set(ltv: HelicalPlanetaryLTV, steps: int) -> HelicalStarSet:
     xml = (f'<mujoco><compiler angle="radian"/><option timestep="{h!r}" integrator="RK4" gravity="0 0 0"/>'
            f"<worldbody>{world}</worldbody></mujoco>")
     model = mujoco.MjModel.from_xml_string(xml)
-    return HelicalStarSet(model, ltv, joint_map(ltv), nominal_speeds(ltv), sum(m.stiffness for m in ltv.meshes),
-                          sum(m.damping for m in ltv.meshes), ltv.reduction.balanced(time_invariant_parts(params)[3]
-                                                                                     + sun_torque(ltv)))
+    return HelicalMujocoSet(model, ltv, joint_map(ltv), nominal_speeds(ltv), sum(m.stiffness for m in ltv.meshes),
+                          sum(m.damping for m in ltv.meshes), ltv.reduction.balanced(sun_torque(ltv)),
+                          planar.carrier_speed)
 
 
 def sun_torque(ltv: HelicalPlanetaryLTV) -> np.ndarray:
@@ -163,17 +182,19 @@ def nominal_speeds(ltv: HelicalPlanetaryLTV) -> np.ndarray:
     out = np.zeros(ltv.params.size)
     out[central_index("sun") + 5] = speeds.sun
     out[central_index("ring") + 5] = speeds.ring
+    out[central_index("carrier") + 5] = speeds.carrier
     for n in range(ltv.params.planets):
         out[planet_index(n) + 5] = relative["planet"]
     return out
 
 
-def simulate(star: HelicalStarSet, q0: np.ndarray, rate0: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+def simulate(star: HelicalMujocoSet, q0: np.ndarray, rate0: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
     """(time (steps + 1,), lumped coordinates (steps + 1, n)) of MuJoCo from the lumped state (q0, rate0) at t = 0."""
     data = mujoco.MjData(star.model)
     inverse = np.linalg.inv(star.joint_map)
+    _, frame_rate = star.frame(0.0)
     data.qpos[:] = inverse @ q0
-    data.qvel[:] = inverse @ rate0 + star.speeds
+    data.qvel[:] = inverse @ rate0 - frame_rate @ data.qpos + star.speeds
     times, states = [0.0], [q0.copy()]
     mujoco.set_mjcb_passive(star.passive)
     try:
