@@ -1,7 +1,7 @@
 """MuJoCo model of a helical planetary set (ring or carrier held): six-DOF bodies and the contact-line mesh law.
 
-A consistency check of the six-DOF lumped model (:mod:`gearmj.planetary.helical_system`), not an engine path of
-``gearmj run``. Bodies: the sun, the ring and the carrier, each on three world slides, two tilting hinges (x, y) and
+The MuJoCo engine of a helical set (``gearmj run --engine mujoco``, :mod:`gearmj.mj.helical_run`) and a consistency
+check of the six-DOF lumped model (:mod:`gearmj.planetary.helical_system`). Bodies: the sun, the ring and the carrier, each on three world slides, two tilting hinges (x, y) and
 its spin hinge (z, last, so the tilt axes stay in the housing frame); every planet a child body of the carrier at its
 pin, rotated by psi_n, on slides along its radius, tangent and axis, tilting hinges about the radius and the tangent
 and its spin hinge. Every bearing and pin is a joint spring and damper with the lumped model's values (a pin's
@@ -16,8 +16,13 @@ tilts by -Omega_c t into the carrier frame, the nominal motion the spins at thei
 Coriolis, centripetal and gyroscopic effects and the planets' centrifugal force are MuJoCo's own multibody dynamics. The mesh
 loads Q = -(K(t) q + C(t) q'), the tables of all meshes summed and interpolated linearly in t / T as the lumped
 engine does, and the static forces F (the sun torque and the output's ideal reaction) enter as (A B)^T (Q + F).
-Frictionless sets only: with friction the meshes take energy from the free rigid rotation, which MuJoCo integrates
-and the lumped model's reduction holds at its nominal speed.
+
+Rigid-rotation hold: the lumped model eliminates the set's rigid rotation r with the projection I - M r r^T / (r^T M r)
+(:mod:`gearmj.planetary.reduction`), so friction's loss and the frame terms' component along r do not change its
+nominal speed. MuJoCo integrates the free rotation, so the callback removes from Q + F their component along r, less
+that of the lumped frame terms r^T (K_0 q + C_0 q') which MuJoCo's own Coriolis and centripetal forces carry, as the
+spur sets' callback does (:mod:`gearmj.mj.frames`): along = r . (Q + F) - r^T (K_0 q + C_0 q'), Q + F -= along M r /
+(r^T M r). Without friction and with the carrier held this term is zero.
 """
 
 from __future__ import annotations
@@ -29,8 +34,8 @@ from typing import TYPE_CHECKING
 import mujoco
 import numpy as np
 
-from gearmj.errors import ModelError
-from gearmj.planetary.helical_lumped import CENTRAL, central_index, planet_index
+from gearmj.errors import ModelError, SimulationError
+from gearmj.planetary.helical_lumped import CENTRAL, central_index, planet_index, time_invariant_parts
 from gearmj.planetary.model import kinematics
 
 if TYPE_CHECKING:  # the engines do not import each other: the lumped system is built by the caller
@@ -55,6 +60,7 @@ class HelicalMujocoSet:
     damping: np.ndarray          # (P, n, n)
     force: np.ndarray            # (n,) static forces, lumped coordinates
     frame_speed: float = 0.0     # Omega_c, rad/s: the central members' world joints turned into the carrier frame
+    hold: np.ndarray | None = None  # (4, n): r, M r / r.M r, r^T K_0, r^T C_0 (module doc); None without rigid rotation
 
     def frame(self, time: float) -> tuple[np.ndarray, np.ndarray]:
         """(B, B'): the central members' world x, y and tilts turned by -Omega_c t into the carrier frame."""
@@ -85,7 +91,11 @@ class HelicalMujocoSet:
         j1 = (j0 + 1) % count
         loads = -((1 - w) * self.stiffness[j0] + w * self.stiffness[j1]) @ q \
             - ((1 - w) * self.damping[j0] + w * self.damping[j1]) @ rate
-        data.qfrc_passive[:] += (self.joint_map @ self.frame(data.time)[0]).T @ (loads + self.force)
+        total = loads + self.force
+        if self.hold is not None:
+            rigid, weighted, k_row, c_row = self.hold
+            total -= (rigid @ total - k_row @ q - c_row @ rate) * weighted
+        data.qfrc_passive[:] += (self.joint_map @ self.frame(data.time)[0]).T @ total
 
 
 def _body(name: str, joints, params_row, inertial: tuple[float, float, float], pos: str = "0 0 0",
@@ -106,11 +116,11 @@ def _finite(value: float) -> float:
 
 
 def build_mujoco_set(ltv: HelicalPlanetaryLTV, steps: int) -> HelicalMujocoSet:
-    """The MuJoCo model of ``ltv``'s set (ring or carrier held, frictionless) with ``steps`` RK4 steps per mesh period."""
+    """The MuJoCo model of ``ltv``'s set (ring or carrier held) with ``steps`` RK4 steps per mesh period."""
     pset = ltv.helical.transverse
-    if pset.operating.fixed == "sun" or pset.friction.mu != 0.0:
-        raise ModelError("the MuJoCo helical check takes a set with the ring or the carrier held, without friction "
-                         "(module doc).")
+    if pset.operating.fixed == "sun":
+        raise ModelError("sun.fixed = true: the MuJoCo helical set holds the ring or the carrier; use the lumped "
+                         "engine for a held sun.")
     params = ltv.params
     planar = params.planar
     hold = {name: getattr(planar, name).torsional_stiffness for name in CENTRAL}
@@ -140,7 +150,17 @@ def build_mujoco_set(ltv: HelicalPlanetaryLTV, steps: int) -> HelicalMujocoSet:
     model = mujoco.MjModel.from_xml_string(xml)
     return HelicalMujocoSet(model, ltv, joint_map(ltv), nominal_speeds(ltv), sum(m.stiffness for m in ltv.meshes),
                           sum(m.damping for m in ltv.meshes), ltv.reduction.balanced(sun_torque(ltv)),
-                          planar.carrier_speed)
+                          planar.carrier_speed, rigid_hold(ltv))
+
+
+def rigid_hold(ltv: HelicalPlanetaryLTV) -> np.ndarray | None:
+    """(4, n) rows r, M r / (r^T M r), r^T K_0, r^T C_0 of the rigid-rotation hold (module doc), None without r."""
+    rigid = ltv.reduction.rigid_mode
+    if rigid is None:
+        return None
+    mass, damping, stiffness, _ = time_invariant_parts(ltv.params)
+    weighted = mass @ rigid
+    return np.array([rigid, weighted / (rigid @ weighted), rigid @ stiffness, rigid @ damping])
 
 
 def sun_torque(ltv: HelicalPlanetaryLTV) -> np.ndarray:
@@ -188,20 +208,36 @@ def nominal_speeds(ltv: HelicalPlanetaryLTV) -> np.ndarray:
     return out
 
 
+class HelicalSimulation:
+    """MjData of a :class:`HelicalMujocoSet` started from the lumped state (q0, rate0) at t = 0 (full coordinates),
+    stepped with the Python mesh callback attached only while stepping."""
+
+    def __init__(self, star: HelicalMujocoSet, q0: np.ndarray, rate0: np.ndarray) -> None:
+        self.star, self.data = star, mujoco.MjData(star.model)
+        inverse = np.linalg.inv(star.joint_map)
+        _, frame_rate = star.frame(0.0)
+        self.data.qpos[:] = inverse @ q0
+        self.data.qvel[:] = inverse @ rate0 - frame_rate @ self.data.qpos + star.speeds
+
+    def advance(self, steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(time (steps,), q (steps, n), q' (steps, n)): lumped coordinates after each of ``steps`` RK4 steps."""
+        star, data = self.star, self.data
+        record = []
+        mujoco.set_mjcb_passive(star.passive)
+        try:
+            for _ in range(steps):
+                mujoco.mj_step(star.model, data)
+                record.append((data.time, *star.coordinates(data.qpos, data.qvel, data.time)))
+        finally:
+            mujoco.set_mjcb_passive(None)
+        if not np.all(np.isfinite(data.qpos)) or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+            raise SimulationError(f"the MuJoCo simulation of the helical set diverged near t = {data.time:.6g} s; "
+                                  "raise solver.steps_per_cycle.")
+        time, q, rate = zip(*record)
+        return np.array(time), np.array(q), np.array(rate)
+
+
 def simulate(star: HelicalMujocoSet, q0: np.ndarray, rate0: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
     """(time (steps + 1,), lumped coordinates (steps + 1, n)) of MuJoCo from the lumped state (q0, rate0) at t = 0."""
-    data = mujoco.MjData(star.model)
-    inverse = np.linalg.inv(star.joint_map)
-    _, frame_rate = star.frame(0.0)
-    data.qpos[:] = inverse @ q0
-    data.qvel[:] = inverse @ rate0 - frame_rate @ data.qpos + star.speeds
-    times, states = [0.0], [q0.copy()]
-    mujoco.set_mjcb_passive(star.passive)
-    try:
-        for _ in range(steps):
-            mujoco.mj_step(star.model, data)
-            times.append(data.time)
-            states.append(star.coordinates(data.qpos, data.qvel, data.time)[0])
-    finally:
-        mujoco.set_mjcb_passive(None)
-    return np.array(times), np.array(states)
+    time, q, _ = HelicalSimulation(star, q0, rate0).advance(steps)
+    return np.concatenate([[0.0], time]), np.concatenate([q0[None], q])

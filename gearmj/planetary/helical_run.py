@@ -19,6 +19,8 @@ campbell`` has its own path: :mod:`gearmj.planetary.helical_campbell`).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg
 
@@ -26,7 +28,9 @@ from gearmj.analysis.result import RunResult
 from gearmj.analysis.spectra import mesh_harmonics
 from gearmj.errors import ModelError
 from gearmj.lumped.shooting import periodic_steady_state
-from gearmj.planetary.helical_system import helical_planetary_system
+from gearmj.planetary.helical_system import HelicalPlanetaryLTV, helical_planetary_system
+from gearmj.system.outputs import assumption_warnings
+from gearmj.system.timestep import check_rk4_stability
 
 
 def helical_part(train):
@@ -46,16 +50,60 @@ def helical_part(train):
 
 
 def check_options(part, engine: str, options) -> None:
-    """The run options a helical set takes: the lumped engine, shooting, the torque drive (one sentence each)."""
+    """The run options a helical set takes: shooting on the lumped engine, MuJoCo from the ring or carrier held, the
+    torque drive and six DOF (one sentence each)."""
     prefix = f"planetary.{part.name}"
-    if engine != "lumped":
-        raise ModelError(f"{prefix}: a helical set runs on the lumped engine only (the MuJoCo builder has no six-DOF "
-                         "planetary bodies yet); use --engine lumped.")
-    if options.method not in (None, "shooting") or options.dof not in (None, 6):
+    if engine == "mujoco" and part.pset.operating.fixed == "sun":
+        raise ModelError(f"{prefix}.sun.fixed = true: the MuJoCo helical set holds the ring or the carrier (a held sun "
+                         "is not built); use --engine lumped.")
+    if engine == "lumped" and options.method not in (None, "shooting"):
         raise ModelError(f"{prefix}: a helical set is shot to its periodic steady state by its six-DOF model; leave "
-                         "out --method (shooting only) and --dof.")
+                         "out --method (shooting only).")
+    if options.dof not in (None, 6):
+        raise ModelError(f"{prefix}: --dof {options.dof}: a helical set has its own six-DOF-per-member model; leave "
+                         "out --dof.")
     if options.drive != "torque":
         raise ModelError(f"{prefix}: --drive {options.drive}: a helical set runs on the torque drive only.")
+
+
+@dataclass(frozen=True)
+class HelicalRun:
+    """A helical set's system at its operating point in the train and the RK4 step of a run of it."""
+
+    part: object                 # gearmj.model.planetary.PlanetaryPart
+    ltv: HelicalPlanetaryLTV
+    steps: int                   # RK4 steps per carrier-frame mesh period
+    f_max: float                 # highest frozen-time natural frequency, Hz
+
+    @property
+    def h(self) -> float:
+        return self.ltv.system.period / self.steps
+
+
+def helical_setup(train, engine: str, options) -> HelicalRun:
+    """The checked set of ``train``, its LTV system and the RK4 step (``solver.steps_per_cycle`` per period)."""
+    part = helical_part(train)
+    check_options(part, engine, options)
+    ltv = helical_planetary_system(part.pset)
+    run = HelicalRun(part, ltv, options.steps_per_cycle or train.solver.steps_per_cycle, highest_frequency(ltv.system))
+    check_rk4_stability(run.h, run.f_max)
+    return run
+
+
+def helical_result(run: HelicalRun, engine: str, time: np.ndarray, q: np.ndarray, rate: np.ndarray, periods: int,
+                   orders: int, multiplier: float | None, extra: dict, notes: list[str] = ()) -> RunResult:
+    """The run result of either engine from ``periods`` whole periods of reduced coordinates (q, q') at ``time``:
+    every output, the mesh-order harmonics and the assumption warnings (``notes`` first)."""
+    system, prefix = run.ltv.system, f"{run.part.name}_"
+    outputs = {prefix + name: system.output(name, q, rate) for name in system.outputs}
+    outputs |= {f"{prefix}{name}_normal_n": values for name, values in run.ltv.mesh_loads(time, q).items()}
+    spectra = mesh_harmonics(time, outputs, [(f"{prefix}sun_planet1", system.period, 1)], periods, orders,
+                             run.steps)
+    warnings = list(notes) + assumption_warnings(outputs, multiplier, run.h, run.f_max)
+    extra = {"steps_per_cycle": run.steps, "integrator": "rk4",
+             "model": "six-DOF helical planetary set (Eritenel & Parker 2009; docs/planetary.md)",
+             "natural_frequencies_hz": averaged_frequencies(system).tolist()} | extra
+    return RunResult(engine, 6, time, outputs, 1.0 / system.period, spectra, multiplier, warnings, extra)
 
 
 def highest_frequency(system) -> float:
@@ -72,30 +120,12 @@ def averaged_frequencies(system) -> np.ndarray:
 
 
 def run_helical_set(train, engine: str, options) -> RunResult:
-    """The steady-state run of the helical set of ``train`` (module doc)."""
-    from gearmj.system.outputs import assumption_warnings
-    from gearmj.system.timestep import check_rk4_stability
-
-    part = helical_part(train)
-    check_options(part, engine, options)
-    solver = train.solver
-    ltv = helical_planetary_system(part.pset)
-    system = ltv.system
-    steps = options.steps_per_cycle or solver.steps_per_cycle
-    h = system.period / steps
-    f_max = highest_frequency(system)
-    check_rk4_stability(h, f_max)
-    steady = periodic_steady_state(system, steps)
+    """The steady-state run of the helical set of ``train`` on the lumped engine (module doc)."""
+    if engine != "lumped":
+        raise ModelError(f"engine = {engine!r}: this is the lumped run of a helical set (MuJoCo: "
+                         "gearmj.studies.helical_mujoco).")
+    run = helical_setup(train, engine, options)
+    steady = periodic_steady_state(run.ltv.system, run.steps)
     trajectory = steady.trajectory
-    time, q, rate = trajectory.time[:-1], trajectory.q[:-1], trajectory.q_rate[:-1]
-    prefix = f"{part.name}_"
-    outputs = {prefix + name: system.output(name, q, rate) for name in system.outputs}
-    outputs |= {f"{prefix}{name}_normal_n": values for name, values in ltv.mesh_loads(time, q).items()}
-    orders = options.harmonics or solver.harmonics
-    spectra = mesh_harmonics(time, outputs, [(f"{prefix}sun_planet1", system.period, 1)], 1, orders, steps)
-    multiplier = steady.max_multiplier
-    warnings = assumption_warnings(outputs, multiplier, h, f_max)
-    extra = {"method": "shooting", "steps_per_cycle": steps, "integrator": "rk4",
-             "model": "six-DOF helical planetary set (Eritenel & Parker 2009; docs/planetary.md)",
-             "natural_frequencies_hz": averaged_frequencies(system).tolist()}
-    return RunResult("lumped", 6, time, outputs, 1.0 / system.period, spectra, multiplier, warnings, extra)
+    return helical_result(run, "lumped", trajectory.time[:-1], trajectory.q[:-1], trajectory.q_rate[:-1], 1,
+                          options.harmonics or train.solver.harmonics, steady.max_multiplier, {"method": "shooting"})

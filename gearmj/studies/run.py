@@ -97,6 +97,11 @@ def run(model: GearPair | GearTrain, engine: str | None = None, options: RunOpti
     if train.planetary:  # a helical planetary set runs its own six-DOF model (docs/planetary.md)
         from gearmj.planetary.helical_run import helical_part, run_helical_set
 
+        if helical_part(train) is not None and engine == "mujoco":
+            from gearmj.studies.helical_mujoco import run_helical_on_mujoco
+
+            refuse(options.unused_by(engine), "the mujoco engine")
+            return run_helical_on_mujoco(train, options)
         if helical_part(train) is not None:
             return run_helical_set(train, engine, options)
     if options.drive not in DRIVES:
