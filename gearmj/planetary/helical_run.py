@@ -56,6 +56,9 @@ def check_options(part, engine: str, options) -> None:
     if engine == "mujoco" and part.pset.operating.fixed == "sun":
         raise ModelError(f"{prefix}.sun.fixed = true: the MuJoCo helical set holds the ring or the carrier (a held sun "
                          "is not built); use --engine lumped.")
+    if engine == "mujoco" and (options.phase != "nominal" or options.view):
+        raise ModelError(f"{prefix}: a helical set runs on MuJoCo at the nominal mesh phase, headless; leave out "
+                         "--phase and --view.")
     if engine == "lumped" and options.method not in (None, "shooting"):
         raise ModelError(f"{prefix}: a helical set is shot to its periodic steady state by its six-DOF model; leave "
                          "out --method (shooting only).")

@@ -24,10 +24,6 @@ def run_helical_on_mujoco(train, options) -> RunResult:
     from gearmj.mj.helical_run import run_helical_mujoco
 
     run = helical_setup(train, "mujoco", options)
-    prefix = f"planetary.{run.part.name}"
-    if options.phase != "nominal" or options.view:
-        raise ModelError(f"{prefix}: a helical set runs on MuJoCo at the nominal mesh phase, headless; leave out "
-                         "--phase and --view.")
     if options.initial not in INITIAL_STATES:
         raise ModelError(f"initial = {options.initial!r} is not one of {', '.join(INITIAL_STATES)}.")
     system, multiplier = run.ltv.system, None
