@@ -9,12 +9,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import gearmj
+
 from gearmj.lumped.shooting import periodic_steady_state
 from gearmj.mj.helical_planetary import build_mujoco_set, simulate
 from gearmj.planetary.helical_lumped import affine_rows, zone
 from gearmj.planetary.helical_set import Helix
 from gearmj.planetary.helical_system import helical_planetary_system
 from test_planetary_helical import BETA, helical_example
+from test_planetary_helical_train import HELICAL
 
 
 def mesh_difference(rpm: float, steps: int, torque: float = 200.0, fixed: str = "carrier") -> float:
@@ -77,3 +80,96 @@ def test_mujoco_with_a_turning_carrier_differs_by_the_linearised_frame():
     independent of the load (5.7e-4 at 2 N m) and falling as the speed squared (4.2e-6 at 300 rpm): the m_p
     Omega_c^2 / k of the planar sets (docs/planetary.md, "The two engines differ in one term"). Asserted < 1e-3."""
     assert mesh_difference(3000.0, 512, fixed="ring") < 1e-3
+
+
+# ``gearmj run --engine mujoco`` of a helical set: the run's harmonics against the lumped run of the same file
+# (consistency checks). The measure: the largest difference of any complex mesh-order harmonic (amplitude and phase)
+# of the mesh loads (``normal_n``) and of the displacement outputs (``_m``), over the largest harmonic of that kind
+# in the lumped run.
+
+def helical_file(held: str = "ring", planet_tilt: str | None = None, rpm: str | None = None, mu: float | None = None):
+    """The bundled helical set, with the carrier held instead of the ring (``held = "carrier"``, the ring the
+    output), stiffer planet pins or another sun speed."""
+    from gearmj.model.loader import read_toml
+
+    raw = read_toml(HELICAL)
+    stage = raw["planetary"]["stage"]
+    if held == "carrier":
+        stage["carrier"]["torsional_stiffness"] = stage["ring"].pop("torsional_stiffness")
+        del stage["ring"]["fixed"], stage["carrier"]["shaft"]
+        stage["ring"]["shaft"], stage["carrier"]["fixed"] = "output", True
+    if planet_tilt is not None:
+        stage["planet"]["tilt_stiffness"] = planet_tilt
+    if rpm is not None:
+        raw["drive"]["speed"] = rpm
+    if mu is not None:
+        raw["friction"]["mu"] = mu
+    return gearmj.load(raw)
+
+
+def engine_difference(model) -> tuple[dict[str, float], object, object]:
+    """({"normal_n": ..., "_m": ...} differences (see above), lumped result, MuJoCo result)."""
+    lumped, mujoco = gearmj.run(model, "lumped"), gearmj.run(model, "mujoco")
+    assert set(mujoco.outputs) == set(lumped.outputs) and set(mujoco.harmonics) == set(lumped.harmonics)
+    ours, theirs = mujoco.complex_harmonics, lumped.complex_harmonics  # amplitudes and phases
+    difference = {}
+    for kind in ("normal_n", "_m"):
+        names = [name for name in theirs if name.endswith(kind)]
+        largest = max(np.abs(theirs[name]).max() for name in names)
+        difference[kind] = max(np.abs(ours[name] - theirs[name]).max() for name in names) / largest
+    return difference, lumped, mujoco
+
+
+@pytest.mark.slow
+def test_mujoco_run_of_a_star_set_with_friction_matches_the_lumped_run():
+    """Consistency: carrier held (no turning frame), mu = 0.04 (the rigid-rotation hold at work), planet pins of
+    1e6 N m/rad. Measured 7.7e-5 (mesh loads) and 5.3e-5 (displacements); MuJoCo is periodic after 3 periods at the
+    1e-6 test. Without the hold: 7.9e-5, 5.3e-5 (three periods hardly let the free rotation drift). Asserted < 2e-4
+    and < 1e-4, with the lumped run's (empty) warnings and Floquet multiplier."""
+    difference, lumped, mujoco = engine_difference(helical_file("carrier", "1e6 N*m/rad"))
+    assert difference["normal_n"] < 2e-4 and difference["_m"] < 1e-4
+    assert mujoco.engine == "mujoco" and mujoco.warnings == lumped.warnings == []
+    assert mujoco.max_floquet_multiplier == lumped.max_floquet_multiplier and mujoco.extra["cycles_run"] < 10
+
+
+@pytest.mark.slow
+def test_mujoco_run_with_a_turning_carrier_differs_by_the_linearised_frame():
+    """Consistency: the bundled set (ring held, carrier turning, mu = 0.04) with planet pins of 1e6 N m/rad.
+    Measured 9.9e-3 (mesh loads) and 4.7e-3 (displacements) at 3000 rpm, 8.4e-4 and 4.5e-4 at 1500 rpm: the
+    difference falls faster than the speed squared (11.7x, 10.4x for half the speed), the planar sets' linearised
+    frame terms (docs/planetary.md) near a resonance. Without the rigid-rotation hold it was 1.1e-2 and 1.4e-2 at
+    3000 rpm. Asserted < 2e-2 and a fall > 5x."""
+    fast = engine_difference(helical_file(planet_tilt="1e6 N*m/rad"))[0]
+    slow = engine_difference(helical_file(planet_tilt="1e6 N*m/rad", rpm="1500 rpm"))[0]
+    assert max(fast.values()) < 2e-2
+    assert all(slow[kind] < fast[kind] / 5 for kind in fast)
+
+
+@pytest.mark.slow
+def test_mujoco_run_of_the_bundled_file_on_the_command_line(capsys):
+    """The bundled file (planet pins of 1e4 N m/rad: a 3.4 mrad mean planet tilt): ``gearmj run --engine mujoco``
+    prints the harmonics table; three periods are too few for the 1e-6 steady-state test, which is said. (The full
+    run takes 23 periods; its harmonics differ from the lumped run's by 6.9e-3 (mesh loads) and 6.8e-3
+    (displacements): the turning frame's linearised terms and MuJoCo's exact kinematics of the tilted planets; with
+    the carrier held and mu = 0 (amplitudes only) 1.7e-3 at pins of 1e4 N m/rad, 2.1e-5 at 2 N m instead of 200
+    N m and 3.5e-5 at pins of 1e6 N m/rad.)"""
+    from gearmj.cli import main
+
+    assert main(["run", str(HELICAL), "--engine", "mujoco", "--cycles", "3"]) == 0
+    captured = capsys.readouterr()
+    assert "engine mujoco" in captured.out and "stage_ring_planet1_normal_n" in captured.out
+    assert "MuJoCo run: no steady state within 3 mesh cycles" in captured.out + captured.err
+
+
+def test_mujoco_refusals_of_a_helical_set():
+    """One sentence each, before anything is built: another mesh phase, the viewer, a lumped option."""
+    from gearmj.errors import ModelError
+    from gearmj.studies.run import RunOptions
+
+    model = gearmj.load(HELICAL)
+    with pytest.raises(ModelError, match=r"planetary.stage: a helical set runs on MuJoCo at the nominal mesh phase"):
+        gearmj.run(model, "mujoco", RunOptions(phase="actual"))
+    with pytest.raises(ModelError, match=r"--method: not used by the mujoco engine"):
+        gearmj.run(model, "mujoco", RunOptions(method="time"))
+    with pytest.raises(ModelError, match=r"--dof 12: a helical set has its own six-DOF"):
+        gearmj.run(model, "mujoco", RunOptions(dof=12))
