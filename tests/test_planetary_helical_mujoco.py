@@ -173,3 +173,17 @@ def test_mujoco_refusals_of_a_helical_set():
         gearmj.run(model, "mujoco", RunOptions(method="time"))
     with pytest.raises(ModelError, match=r"--dof 12: a helical set has its own six-DOF"):
         gearmj.run(model, "mujoco", RunOptions(dof=12))
+
+
+@pytest.mark.slow
+def test_compare_of_a_helical_star_set():
+    """Consistency: ``gearmj.compare`` runs both engines' six-DOF models (carrier held, pins of 1e6 N m/rad, mu =
+    0.04) and compares every output of the set but the normal loads. Measured (amplitudes, relative to the output's
+    largest line) 5.0e-7 on the sun mesh's compression, 2.7e-6 on the ring mesh's, 2.1e-5 on the pin's axial force;
+    asserted < 5e-6, < 2e-5, < 1e-4, with the planetary note."""
+    result = gearmj.compare(helical_file("carrier", "1e6 N*m/rad"))
+    lines = result.summary["per_output"]
+    assert lines["stage_sun_planet1_m"]["relative_difference"] < 5e-6
+    assert lines["stage_ring_planet1_m"]["relative_difference"] < 2e-5
+    assert lines["stage_planet1_pin_fz_n"]["relative_difference"] < 1e-4
+    assert "stage_sun_planet1_normal_n" not in lines and "planetary set" in result.summary["note"]
