@@ -11,10 +11,11 @@ set's own Lin & Parker coordinates are the train's.
 
 Outputs, prefixed ``<set>_``: the system's (:mod:`gearmj.planetary.helical_system`: coordinates, bearing forces and
 tilting moments, pin axial forces and couples, mesh compressions) and each mesh's total normal load
-``<set>_sun_planet<n>_normal_n`` / ``<set>_ring_planet<n>_normal_n``; harmonics at the carrier-frame mesh orders.
-Everything else is refused with one sentence: MuJoCo, other stages or several sets, time integration, a motor drive,
-and (by :func:`gearmj.system.planetary.compile_set`) every analysis that compiles the train system (``gearmj
-campbell`` has its own path: :mod:`gearmj.planetary.helical_campbell`).
+``<set>_sun_planet<n>_normal_n`` / ``<set>_ring_planet<n>_normal_n``; harmonics at the carrier-frame mesh orders
+(:func:`helical_result`, which the MuJoCo run of :mod:`gearmj.studies.helical_mujoco` shares). Everything else is
+refused with one sentence: MuJoCo with a held sun, another mesh phase or the viewer, other stages or several sets,
+time integration, a motor drive, and (by :func:`gearmj.system.planetary.compile_set`) every analysis that compiles
+the train system (``gearmj campbell`` has its own path: :mod:`gearmj.planetary.helical_campbell`).
 """
 
 from __future__ import annotations
