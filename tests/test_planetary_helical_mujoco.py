@@ -17,7 +17,7 @@ from gearmj.planetary.helical_lumped import affine_rows, zone
 from gearmj.planetary.helical_set import Helix
 from gearmj.planetary.helical_system import helical_planetary_system
 from test_planetary_helical import BETA, helical_example
-from test_planetary_helical_train import HELICAL
+from test_planetary_helical_train import HELICAL, closed_forms
 
 
 def mesh_difference(rpm: float, steps: int, torque: float = 200.0, fixed: str = "carrier") -> float:
@@ -187,3 +187,24 @@ def test_compare_of_a_helical_star_set():
     assert lines["stage_ring_planet1_m"]["relative_difference"] < 2e-5
     assert lines["stage_planet1_pin_fz_n"]["relative_difference"] < 1e-4
     assert "stage_sun_planet1_normal_n" not in lines and "planetary set" in result.summary["note"]
+
+
+@pytest.mark.slow
+def test_mujoco_run_holds_the_mean_thrust_and_parkers_rule():
+    """Independent (closed form and theory), on the MuJoCo run of the bundled set without friction: the cycle mean
+    of the sun's axial bearing force is T tan(beta_b) / r_bs and the ring's its opposite (periodic axial momentum;
+    measured 8.0e-8 and 4.6e-8: MuJoCo's exact frame dynamics lack the lumped model's linearised 5.7e-6), and the
+    in-phase teeth cancel every in-plane bearing force and tilting moment of the central members (Parker's rule in
+    three dimensions; measured 9e-12 of the sun's axial harmonic, which MuJoCo's nonlinear kinematics could break).
+    Asserted 1e-6 and 1e-9."""
+    from gearmj.model.loader import load_train
+
+    result = gearmj.run(load_train(HELICAL, ["friction.mu=0.0"]), "mujoco")
+    thrust = closed_forms()["thrust"]
+    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=1e-6)
+    assert result.outputs["stage_ring_fz_n"].mean() == pytest.approx(-thrust, rel=1e-6)
+    axial = np.abs(result.harmonics["stage_sun_fz_n"]).max()
+    in_plane = [name for name in result.harmonics if name.rsplit("_", 2)[-2] in ("fx", "fy", "mx", "my")
+                and name.split("_")[1] in ("sun", "ring", "carrier")]
+    assert len(in_plane) == 12 and not result.warnings
+    assert max(np.abs(result.harmonics[name]).max() for name in in_plane) < 1e-9 * axial

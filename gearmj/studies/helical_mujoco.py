@@ -31,9 +31,10 @@ def run_helical_on_mujoco(train, options) -> RunResult:
         steady = periodic_steady_state(system, run.steps)
         q0, rate0, multiplier = steady.trajectory.q[0], steady.trajectory.q_rate[0], steady.max_multiplier
     elif options.initial == "static":
-        q0, rate0 = np.linalg.solve(system.stiffness.mean(axis=0), system.force.mean(axis=0)), np.zeros(len(system.names))
+        _, _, stiffness = system.averaged()
+        q0, rate0 = np.linalg.solve(stiffness, system.force.mean(axis=0)), np.zeros(system.size)
     else:
-        q0 = rate0 = np.zeros(len(system.names))
+        q0 = rate0 = np.zeros(system.size)
     cycles = options.cycles or train.solver.cycles
     record = run_helical_mujoco(run.ltv, q0, rate0, run.steps, cycles, options.tolerance)
     notes = [] if record.steady else [
