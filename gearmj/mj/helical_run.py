@@ -54,7 +54,8 @@ def run_helical_mujoco(ltv: HelicalPlanetaryLTV, q0: np.ndarray, rate0: np.ndarr
     records, done, steady = [], 0, False
     while done < limit:
         time, q, rate = sim.advance(steps)
-        records = records[-ANALYSED_PERIODS + 1:] + [(time, reduced_coordinates(ltv, q), reduced_coordinates(ltv, rate))]
+        record = (time, reduced_coordinates(ltv, q), reduced_coordinates(ltv, rate))
+        records = records[-ANALYSED_PERIODS + 1:] + [record]
         done += 1
         if done > ANALYSED_PERIODS and _periodic(ltv, records[-2:], tolerance):
             steady = True

@@ -168,8 +168,10 @@ def helical_comparison(model: GearPair | GearTrain, options: RunOptions, orders:
     if isinstance(model, GearPair) or not model.planetary or helical_part(model) is None:
         return None
     mj = run(model, "mujoco", options)
-    lumped = run(model, "lumped", RunOptions(steps_per_cycle=mj.extra["steps_per_cycle"], harmonics=options.harmonics))
-    payload = compare_results(mj, lumped, orders, list(lumped.harmonics)) | {"warnings": list(mj.warnings), "note": PLANETARY_NOTE}
+    lumped = run(model, "lumped", RunOptions(steps_per_cycle=mj.extra["steps_per_cycle"],
+                                             harmonics=options.harmonics))
+    payload = compare_results(mj, lumped, orders, list(lumped.harmonics))
+    payload |= {"warnings": list(mj.warnings), "note": PLANETARY_NOTE}
     return CompareResult(payload, mj, lumped)
 
 
