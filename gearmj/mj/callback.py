@@ -30,7 +30,7 @@ from numba import carray, types
 from numba.core.extending import intrinsic
 
 from gearmj.mj.builder import CLOCK_JOINT
-from gearmj.mj.frames import FrameMap, frame_map, mapped_meshes
+from gearmj.mj.frames import FrameMap, fold_frames, frame_map, mapped_meshes
 from gearmj.system import TrainSystem
 from gearmj.system.compiled import ACTUAL, FLOAT_BLOCK, INT_BLOCK, PHASES, apply_meshes, f64_at, i64_at, pack_meshes
 from gearmj.system.compiled import reference_loads
@@ -234,7 +234,9 @@ def attach(model: mujoco.MjModel, data: mujoco.MjData, system: TrainSystem, phas
     frames = frame_map(system)
     holds = {}
     if compiled and frames is not None:  # the meshes read the system's coordinates gathered from the joints
-        row = REGISTRY.add_compiled(data, pack_meshes(system, None, phase), clock, (addresses, system.speeds, frames))
+        packed = pack_meshes(system, None, phase)
+        turned = fold_frames(packed, system, frames) if PHASES[phase] != ACTUAL else None  # the constant part folded
+        row = REGISTRY.add_compiled(data, packed, clock, (addresses, system.speeds, turned or frames))
     elif compiled:
         packed = pack_meshes(system, addresses, phase)
         row = REGISTRY.add_compiled(data, packed, clock)

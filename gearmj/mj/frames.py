@@ -30,7 +30,7 @@ import numpy as np
 
 from gearmj.model.planetary_schema import MEMBERS
 from gearmj.system import TrainSystem, reduction
-from gearmj.system.compiled import apply_meshes
+from gearmj.system.compiled import SPUR, PackedMeshes, apply_meshes, slot_rows, write_slot_rows
 from gearmj.system.planetary import SystemPlanetary, member_sense
 
 
@@ -90,7 +90,7 @@ def _set_entries(record: SystemPlanetary, index: dict[str, int], mapped: np.ndar
     c0, s0 = math.cos(part.angle), math.sin(part.angle)
     # (x, y)_frame from (x, y)_world: row k, column l -> (b, c) of b cos + c sin
     turn = {(0, 0): (c0, -s0), (0, 1): (s0, c0), (1, 0): (-w * s0, -w * c0), (1, 1): (w * c0, -w * s0)}
-    slides = {m: [index.get(f"{part.name}_{m}_{axis}") for axis in ("x", "y")] for m in MEMBERS}
+    slides = _member_slides(part.name, index)
     entries = []
 
     def add(target: int, source: int, a: float = 0.0, b: float = 0.0, c: float = 0.0) -> None:
@@ -123,6 +123,11 @@ def _set_entries(record: SystemPlanetary, index: dict[str, int], mapped: np.ndar
             add(tangential, carrier, r_c * sense)
             add(spin, carrier, -sense * part.direction)  # the planet's hinge turns along -direction
     return entries
+
+
+def _member_slides(name: str, index: dict[str, int]) -> dict[str, list]:
+    """The system indices of the x and y slides of set ``name``'s sun, ring and carrier (None: not free)."""
+    return {m: [index.get(f"{name}_{m}_{axis}") for axis in ("x", "y")] for m in MEMBERS}
 
 
 def _hold(system: TrainSystem) -> np.ndarray:
@@ -174,3 +179,38 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             qfrc[addresses[i]] += loads[i]
     for e in range(targets.shape[0]):
         qfrc[addresses[sources[e]]] += coefficients[e] * loads[targets[e]]
+
+
+
+def fold_frames(packed: PackedMeshes, system: TrainSystem, frames: FrameMap) -> FrameMap | None:
+    """Fold the constant part of ``frames`` into the load rows of ``packed`` (packed on the system's coordinates) in
+    place, and return the map that is left: T(t) = P R(t), R(t) turning the members' world slides into the frame
+    (the entries of ``frames`` onto the members' slides) and P constant (the planets read the carrier's frame
+    translation and hinge); a mesh's row on system slot u becomes rows P[u, j] on the slots j of R(t) q_mj, and the
+    hold's vectors are carried over (P^-1 r, P^T M r / r.M r, P^T K_r, P^T C_r). None (``packed`` untouched) where
+    a mesh is not linear spur or T is not of that form."""
+    if any(packed.ints[m, 0] != SPUR or mesh.nonlinear for m, mesh in enumerate(system.meshes)):
+        return None
+    n, index = system.size, {c.name: i for i, c in enumerate(system.coordinates)}
+    members = np.zeros(n, dtype=np.int64)
+    for record in system.planetary:
+        members[[i for pair in _member_slides(record.part.name, index).values() for i in pair if i is not None]] = 1
+    turn = np.isin(frames.targets, np.flatnonzero(members))
+    rest = FrameMap(members, frames.targets[turn], frames.sources[turn], frames.terms[turn], frames.hold)
+    frame_t, turned = frames.matrices(0.0, n)[0], rest.matrices(0.0, n)[0]
+    constant = np.linalg.solve(turned.T, frame_t.T).T  # P = T(0) R(0)^-1
+    constant[np.abs(constant) <= 1e-14 * np.abs(constant).max()] = 0.0
+    for time in np.array([0.37, 1.9]) / (1.0 + np.abs(frames.terms[:, 3]).max()):
+        t, r = frames.matrices(time, n)[0], rest.matrices(time, n)[0]
+        if np.abs(t - constant @ r).max() > 1e-12 * np.abs(t).max():
+            return None
+    for m in range(len(system.meshes)):
+        slots, rows = slot_rows(packed.ints[m], packed.floats[m])
+        folded = constant[slots].T @ rows  # (n, 4): the rows on every slot of R(t) q_mj
+        used = np.flatnonzero(np.any(folded != 0.0, axis=1))
+        write_slot_rows(packed.ints[m], packed.floats[m], used, folded[used])
+    hold = frames.hold
+    if hold.shape[0]:
+        hold = np.array([np.linalg.solve(constant, hold[0]), constant.T @ hold[1], constant.T @ hold[2],
+                         constant.T @ hold[3]])
+    return FrameMap(members, rest.targets, rest.sources, rest.terms, hold)

@@ -14,7 +14,6 @@ blocks hold plain addresses, so a numba ``cfunc`` can use them; keep the packed 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numba
@@ -38,7 +37,7 @@ MAX_ENTRIES = 32
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address, per-pair table address and the address of its
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
 #: of its stiffness factors (0: none) and their address; then the slots of a linear spur mesh (:data:`SLOTS`)
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 20 + MAX_ENTRIES
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 19 + MAX_ENTRIES
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
 HELICAL_ERRORS = TAIL + 8
@@ -50,22 +49,19 @@ HELICAL_CONTACT = TAIL + 11
 #: (P, 2, U, 2) composed factors and of the U slots
 COMPOSED = TAIL + 15
 #: a linear spur mesh reads one load row per distinct state slot, the selection entries on a slot summed
-#: (:func:`slot_sums`; a train mesh in rotated frames has 10-14 entries on 6-8 slots): the number U of its fixed
-#: slots, the number V of its turning slots (a planetary mesh with its frame map folded in,
-#: :func:`gearmj.mj.frames.fold_frames`; 0 otherwise) and the U + V slots
+#: (:func:`slot_sums`; a train mesh in rotated frames has 10-14 entries on 6-8 slots): the number U of its slots and
+#: the slots (:func:`write_slot_rows`; a planetary mesh may have its frame map folded in,
+#: :func:`gearmj.mj.frames.fold_frames`)
 SLOTS = TAIL + 18
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
-#: then for a linear spur mesh per fixed slot (:data:`SLOTS`) its load per unit normal load, friction force and the
-#: two friction moments, and per turning slot the same row as its cos and sin parts (b, c: the row is
-#: b cos(w t) + c sin(w t), w at :data:`FRAME_RATE`); for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad); for a helical mesh
-#: with errors the period of its error loads (m) at CONTACT
+#: then for a linear spur mesh per slot (:data:`SLOTS`) its load per unit normal load, friction force and the two
+#: friction moments; for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad); for a
+#: helical mesh with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
 CONTACT = LOADS + 4 * MAX_ENTRIES
-#: the frame rate w (rad/s) of a spur mesh's turning slots
-FRAME_RATE = CONTACT + 2
-FLOAT_BLOCK = CONTACT + 3
+FLOAT_BLOCK = CONTACT + 2
 
 
 def spur_load_rows(r_bp: float, r_bg: float) -> np.ndarray:
@@ -180,28 +176,20 @@ def slot_sums(slots: np.ndarray, entry_rows: np.ndarray) -> tuple[np.ndarray, np
     return np.ascontiguousarray(slots_u, dtype=np.int64), sums
 
 
-def write_slot_rows(ints: np.ndarray, floats: np.ndarray, fixed: np.ndarray, rows: np.ndarray,
-                    turning: np.ndarray | None = None, cos_sin_rows: np.ndarray | None = None,
-                    rate: float = 0.0) -> None:
-    """Write a linear spur mesh's load rows per slot into its blocks (:data:`SLOTS`, :data:`LOADS`): the (U, 4) rows
-    of the ``fixed`` slots and the (V, 2, 4) cos and sin parts of the rows of the ``turning`` slots at frame ``rate``
-    (rad/s)."""
-    turning = np.zeros(0, dtype=np.int64) if turning is None else turning
-    cos_sin_rows = np.zeros((0, 2, 4)) if cos_sin_rows is None else cos_sin_rows
-    if len(fixed) + len(turning) > MAX_ENTRIES or 4 * len(fixed) + 8 * len(turning) > 4 * MAX_ENTRIES:
-        raise ValueError(f"a spur mesh with {len(fixed)} fixed and {len(turning)} turning slots does not fit the "
-                         f"block (at most {MAX_ENTRIES} slots and {4 * MAX_ENTRIES} row values)")
-    ints[SLOTS:SLOTS + 2] = len(fixed), len(turning)
-    ints[SLOTS + 2:SLOTS + 2 + len(fixed) + len(turning)] = np.concatenate([fixed, turning])
-    floats[LOADS:LOADS + 4 * len(fixed)] = np.ravel(rows)
-    floats[LOADS + 4 * len(fixed):LOADS + 4 * len(fixed) + 8 * len(turning)] = np.ravel(cos_sin_rows)
-    floats[FRAME_RATE] = rate
+def write_slot_rows(ints: np.ndarray, floats: np.ndarray, slots: np.ndarray, rows: np.ndarray) -> None:
+    """Write a linear spur mesh's distinct state ``slots`` (U,) and their (U, 4) load rows into its blocks
+    (:data:`SLOTS`, :data:`LOADS`)."""
+    if len(slots) > MAX_ENTRIES:
+        raise ValueError(f"a spur mesh reading {len(slots)} state slots does not fit the block (at most {MAX_ENTRIES})")
+    ints[SLOTS] = len(slots)
+    ints[SLOTS + 1:SLOTS + 1 + len(slots)] = slots
+    floats[LOADS:LOADS + 4 * len(slots)] = np.ravel(rows)
 
 
 def slot_rows(ints: np.ndarray, floats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The fixed slots (U,) of a linear spur mesh packed without a frame map and their (U, 4) load rows."""
+    """The distinct state slots (U,) of a linear spur mesh's blocks and their (U, 4) load rows."""
     count = ints[SLOTS]
-    return ints[SLOTS + 2:SLOTS + 2 + count].copy(), floats[LOADS:LOADS + 4 * count].reshape(count, 4).copy()
+    return ints[SLOTS + 1:SLOTS + 1 + count].copy(), floats[LOADS:LOADS + 4 * count].reshape(count, 4).copy()
 
 
 def composed_factors(factors: np.ndarray, rows: np.ndarray, slots: np.ndarray, coefficients: np.ndarray):
@@ -255,7 +243,6 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
     """
     local, local_rate, loads = work[0], work[1], work[2]
     base, tail = MAX_ENTRIES, TAIL
-    rate, cos, sin = math.nan, 1.0, 0.0
     for m in range(ints.shape[0]):
         count = ints[m, 1]
         r_bp, pitch = floats[m, base], floats[m, base + 2]
@@ -265,35 +252,18 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
             roll, roll_rate = r_bp * q[ints[m, tail + 5]] + floats[m, base + 4], r_bp * q_rate[ints[m, tail + 5]]
         linear = ints[m, tail + 6] == LINEAR
         if ints[m, 0] == SPUR and linear:  # delta along the slots' load rows, the loads back along them
-            fixed, turning = ints[m, SLOTS], ints[m, SLOTS + 1]
-            if turning and floats[m, FRAME_RATE] != rate:  # one cosine and sine per frame rate
-                rate = floats[m, FRAME_RATE]
-                cos, sin = math.cos(rate * clock), math.sin(rate * clock)
             delta, delta_rate = 0.0, 0.0
-            for k in range(fixed):
-                a, j = floats[m, LOADS + 4 * k], ints[m, SLOTS + 2 + k]
+            for k in range(ints[m, SLOTS]):
+                a, j = floats[m, LOADS + 4 * k], ints[m, SLOTS + 1 + k]
                 delta -= a * q[j]
                 delta_rate -= a * q_rate[j]
-            for k in range(turning):  # the row b cos + c sin, its rate w (c cos - b sin)
-                at, j = LOADS + 4 * fixed + 8 * k, ints[m, SLOTS + 2 + fixed + k]
-                b, c = floats[m, at], floats[m, at + 4]
-                a = b * cos + c * sin
-                delta -= a * q[j]
-                delta_rate -= a * q_rate[j] + rate * (c * cos - b * sin) * q[j]
             condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
             normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
                                                                      delta_rate, forced)
-            for k in range(fixed):
+            for k in range(ints[m, SLOTS]):
                 at = LOADS + 4 * k
-                out[ints[m, SLOTS + 2 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
+                out[ints[m, SLOTS + 1 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
                                                 + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
-            for k in range(turning):
-                at = LOADS + 4 * fixed + 8 * k
-                out[ints[m, SLOTS + 2 + fixed + k]] += (
-                    cos * (floats[m, at] * normal + floats[m, at + 1] * friction + floats[m, at + 2] * moment_p
-                           + floats[m, at + 3] * moment_g)
-                    + sin * (floats[m, at + 4] * normal + floats[m, at + 5] * friction + floats[m, at + 6] * moment_p
-                             + floats[m, at + 7] * moment_g))
             continue
         if ints[m, COMPOSED] > 0:  # linear helical, factors composed with the selection: no gather or scatter
             slots_u = carray(i64_at(ints[m, COMPOSED + 2]), (ints[m, COMPOSED],))
