@@ -1,6 +1,6 @@
 """MuJoCo engine benchmark for pairs and trains, one process, ratios printed.
 
-For each model (default: the NASA-ART spur and helical pairs and the three-stage train):
+For each model (default: the NASA-ART spur and helical pairs, the two-stage and the three-stage trains):
 
 1. Steps per second of ``mujoco.rollout`` with the compiled mesh callback / bare ``rollout`` of the same model
    without it, as interleaved pairs of runs, median of the pair ratios, with the load average (issue 18 asks >= 0.95
@@ -36,7 +36,7 @@ from gearmj.system.timestep import highest_natural_frequency, mujoco_steps
 
 ROOT = Path(__file__).resolve().parents[2]
 STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
-MODELS = ("nasa_art_spur", "nasa_art_helical", "three_stage_reduction")
+MODELS = ("nasa_art_spur", "nasa_art_helical", "two_stage_drivetrain", "three_stage_reduction")
 CYCLES = 20
 PAIRS = 11
 
