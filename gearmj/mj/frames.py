@@ -18,6 +18,12 @@ engine steps with -- and adds T^T Q to ``qfrc_passive``. With a turning carrier 
 rotation at the nominal speed as the lumped engine does (:mod:`gearmj.lumped.kernel`): it removes from the loads
 their component along the rigid rotation r, including that of the lumped frame terms, which MuJoCo's own
 Coriolis and centripetal forces carry in its dynamics.
+
+Only the members' world slides turn with time: T(t) = P R(t), R(t) turning each free member's world (x, y) into the
+frame and P constant (a planet's coordinates read the carrier's frame translation and hinge). Where every mesh is a
+linear spur mesh, :func:`fold_frames` writes P into the meshes' load rows at packing (a planet mesh then reads its
+6 coordinates and the carrier's 3), so the callback maps only the members' slides (12 entries for a set with three
+free members, against 48 for the full map): the same sums in another order, equal to round-off.
 """
 
 from __future__ import annotations
@@ -179,7 +185,6 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             qfrc[addresses[i]] += loads[i]
     for e in range(targets.shape[0]):
         qfrc[addresses[sources[e]]] += coefficients[e] * loads[targets[e]]
-
 
 
 def fold_frames(packed: PackedMeshes, system: TrainSystem, frames: FrameMap) -> FrameMap | None:
