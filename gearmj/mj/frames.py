@@ -23,7 +23,7 @@ Only the members' world slides turn with time: T(t) = P R(t), R(t) turning each 
 frame and P constant (a planet's coordinates read the carrier's frame translation and hinge). Where every mesh is a
 linear spur mesh, :func:`fold_frames` writes P into the meshes' load rows at packing (a planet mesh then reads its
 6 coordinates and the carrier's 3), so the callback maps only the members' slides (12 entries for a set with three
-free members, against 48 for the full map): the same sums in another order, equal to round-off.
+free members; the 4-planet set's full map has 48): the same sums in another order, equal to round-off.
 """
 
 from __future__ import annotations
