@@ -15,7 +15,7 @@ from gearmj.mj.frames import fold_frames, frame_map
 from gearmj.mj.runner import Simulation
 from gearmj.model.loader import load_train
 from gearmj.system import compile_system
-from gearmj.system.compiled import SLOTS, pack_meshes
+from gearmj.system.compiled import pack_meshes
 
 from conftest import model_path
 
@@ -38,7 +38,7 @@ def test_the_folded_map_keeps_only_the_members_world_slides(planetary):
     # T(t) = P R(t): R turns the sun's, ring's and carrier's world slides into the frame, the rest is constant
     names = {system.coordinates[i].name.rsplit("_", 1)[-1] for i in turned.targets}
     assert names <= {"x", "y"} and len(turned.targets) < len(frames.targets)
-    assert np.all(packed.ints[:, SLOTS] <= 9)  # a planet mesh reads its 6 coordinates and the carrier's 3
+    assert np.all(packed.ints[:, 1] <= 9)  # a planet mesh reads its 6 coordinates and the carrier's 3
 
 
 @pytest.mark.parametrize("fold", [True, False])

@@ -36,8 +36,9 @@ MAX_ENTRIES = 32
 #: address, damping-table address, phase mode, pinion-hinge address, and for a spur mesh its contact law
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address, per-pair table address and the address of its
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
-#: of its stiffness factors (0: none) and their address; then the slots of a linear spur mesh (:data:`SLOTS`)
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 19 + MAX_ENTRIES
+#: of its stiffness factors (0: none) and their address. A linear spur mesh has one entry per distinct state slot, the
+#: selection entries on a slot summed (:func:`write_slot_rows`; its mesh rows unused)
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 18
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
 HELICAL_ERRORS = TAIL + 8
@@ -48,15 +49,10 @@ HELICAL_CONTACT = TAIL + 11
 #: :func:`composed_factors`): the number U of its distinct state slots (0: not composed), the address of the
 #: (P, 2, U, 2) composed factors and of the U slots
 COMPOSED = TAIL + 15
-#: a linear spur mesh reads one load row per distinct state slot, the selection entries on a slot summed
-#: (:func:`slot_sums`; a train mesh in rotated frames has 10-14 entries on 6-8 slots): the number U of its slots and
-#: the slots (:func:`write_slot_rows`; a planetary mesh may have its frame map folded in,
-#: :func:`gearmj.mj.frames.fold_frames`)
-SLOTS = TAIL + 18
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
-#: then for a linear spur mesh per slot (:data:`SLOTS`) its load per unit normal load, friction force and the two
+#: then for a linear spur mesh per entry (distinct slot) its load per unit normal load, friction force and the two
 #: friction moments; for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad); for a
 #: helical mesh with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
@@ -119,10 +115,11 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             table = condensed_tables(np.asarray(mesh.tables, dtype=np.float64))  # over the error period, if any
             ints[m, TAIL:TAIL + 3] = mesh.cycle.pairs, table.shape[0], table.ctypes.data
             tables.append(table)
-            load_rows = spur_load_rows(mesh.pinion_radius, mesh.gear_radius)
-            write_slot_rows(ints[m], floats[m], *slot_sums(ints[m, 2:2 + count],
-                                                           mesh.selection[rows, slots][:, None] * load_rows[rows]))
-            if mesh.nonlinear:  # the contact law needs the per-pair tables (over the error period) and the coast flanks
+            if not mesh.nonlinear:  # the linear law reads one load row per distinct slot
+                load_rows = spur_load_rows(mesh.pinion_radius, mesh.gear_radius)
+                write_slot_rows(ints[m], floats[m], *slot_sums(ints[m, 2:2 + count],
+                                                               mesh.selection[rows, slots][:, None] * load_rows[rows]))
+            else:  # the contact law needs the per-pair tables (over the error period) and the coast flanks
                 full = np.ascontiguousarray(mesh.tables, dtype=np.float64)
                 coast = np.ascontiguousarray(coast_over_period(mesh), dtype=np.float64)
                 hold = np.full(full.shape[1] + coast.shape[1], -1, dtype=np.int64)
@@ -177,19 +174,19 @@ def slot_sums(slots: np.ndarray, entry_rows: np.ndarray) -> tuple[np.ndarray, np
 
 
 def write_slot_rows(ints: np.ndarray, floats: np.ndarray, slots: np.ndarray, rows: np.ndarray) -> None:
-    """Write a linear spur mesh's distinct state ``slots`` (U,) and their (U, 4) load rows into its blocks
-    (:data:`SLOTS`, :data:`LOADS`)."""
+    """Write a linear spur mesh's distinct state ``slots`` (U,) as its entries and their (U, 4) load rows at
+    :data:`LOADS` into its blocks (a train mesh in rotated frames has 10-14 selection entries on 6-8 slots)."""
     if len(slots) > MAX_ENTRIES:
         raise ValueError(f"a spur mesh reading {len(slots)} state slots does not fit the block (at most {MAX_ENTRIES})")
-    ints[SLOTS] = len(slots)
-    ints[SLOTS + 1:SLOTS + 1 + len(slots)] = slots
+    ints[1], ints[2:TAIL], floats[:MAX_ENTRIES], floats[LOADS:CONTACT] = len(slots), 0, 0.0, 0.0
+    ints[2:2 + len(slots)] = slots
     floats[LOADS:LOADS + 4 * len(slots)] = np.ravel(rows)
 
 
 def slot_rows(ints: np.ndarray, floats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The distinct state slots (U,) of a linear spur mesh's blocks and their (U, 4) load rows."""
-    count = ints[SLOTS]
-    return ints[SLOTS + 1:SLOTS + 1 + count].copy(), floats[LOADS:LOADS + 4 * count].reshape(count, 4).copy()
+    count = ints[1]
+    return ints[2:2 + count].copy(), floats[LOADS:LOADS + 4 * count].reshape(count, 4).copy()
 
 
 def composed_factors(factors: np.ndarray, rows: np.ndarray, slots: np.ndarray, coefficients: np.ndarray):
@@ -253,17 +250,17 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
         linear = ints[m, tail + 6] == LINEAR
         if ints[m, 0] == SPUR and linear:  # delta along the slots' load rows, the loads back along them
             delta, delta_rate = 0.0, 0.0
-            for k in range(ints[m, SLOTS]):
-                a, j = floats[m, LOADS + 4 * k], ints[m, SLOTS + 1 + k]
-                delta -= a * q[j]
-                delta_rate -= a * q_rate[j]
+            for k in range(count):
+                a = floats[m, LOADS + 4 * k]
+                delta -= a * q[ints[m, 2 + k]]
+                delta_rate -= a * q_rate[ints[m, 2 + k]]
             condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
             normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
                                                                      delta_rate, forced)
-            for k in range(ints[m, SLOTS]):
+            for k in range(count):
                 at = LOADS + 4 * k
-                out[ints[m, SLOTS + 1 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
-                                                + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
+                out[ints[m, 2 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
+                                        + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
             continue
         if ints[m, COMPOSED] > 0:  # linear helical, factors composed with the selection: no gather or scatter
             slots_u = carray(i64_at(ints[m, COMPOSED + 2]), (ints[m, COMPOSED],))
