@@ -231,13 +231,29 @@ def proportional_damping(stiffness: np.ndarray, damping: np.ndarray) -> float:
     return beta if exact and beta >= 0.0 else -1.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray, ints: np.ndarray,
                  floats: np.ndarray, work: np.ndarray) -> None:
     """Add the loads of every packed mesh at the state (``q``, ``q_rate``) and ``clock`` (s) to ``out``.
 
-    Allocation-free; ``work`` is a (4, 12) scratch array. ``forced`` scales the unloaded-error excitation.
+    Allocation-free; ``work`` is a (4, 12) scratch array. ``forced`` scales the unloaded-error excitation. The
+    arrays must be contiguous (ValueError otherwise): inlined into compiled callers, this hands them to
+    :func:`packed_mesh_loads` as ``carray`` views without a reference count, since numba's atomic reference counting
+    of numpy array arguments costs about 100 ns per call (the lumped RK4 step of a spur pair 1.70 -> 1.25 us,
+    bit-identical).
     """
+    n, size = q.shape[0], out.shape[0]
+    if q.strides[0] != 8 or q_rate.strides[0] != 8 or out.strides[0] != 8:
+        raise ValueError("apply_meshes needs contiguous state arrays")
+    packed_mesh_loads(carray(f64_at(q.ctypes.data), (n,)), carray(f64_at(q_rate.ctypes.data), (n,)), clock, forced,
+                      carray(f64_at(out.ctypes.data), (size,)), carray(i64_at(ints.ctypes.data), ints.shape),
+                      carray(f64_at(floats.ctypes.data), floats.shape), carray(f64_at(work.ctypes.data), (4, 12)))
+
+
+@numba.njit(cache=True)
+def packed_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray,
+                      ints: np.ndarray, floats: np.ndarray, work: np.ndarray) -> None:
+    """:func:`apply_meshes` on its arrays as given."""
     local, local_rate, loads = work[0], work[1], work[2]
     base, tail = MAX_ENTRIES, TAIL
     for m in range(ints.shape[0]):
