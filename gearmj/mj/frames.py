@@ -13,8 +13,8 @@ their nominal speed times t) the two are linked by q = T(t) q_mj, linear:
 * every other coordinate (hinges of members and shafts, the rest of the train): the joint itself.
 
 Each entry of T is a + b cos(w Omega_c t) + c sin(w Omega_c t). The callback gathers q and q' (with T' q) from
-``qpos``/``qvel``, applies every mesh with :func:`gearmj.system.compiled.apply_meshes` -- the function the lumped
-engine steps with -- and adds T^T Q to ``qfrc_passive``. With a turning carrier it also holds the train's rigid
+``qpos``/``qvel``, applies every mesh with :func:`gearmj.system.compiled.packed_mesh_loads` -- the body of the
+function the lumped engine steps with -- and adds T^T Q to ``qfrc_passive``. With a turning carrier it also holds the train's rigid
 rotation at the nominal speed as the lumped engine does (:mod:`gearmj.lumped.kernel`): it removes from the loads
 their component along the rigid rotation r, including that of the lumped frame terms, which MuJoCo's own
 Coriolis and centripetal forces carry in its dynamics.
@@ -36,7 +36,7 @@ import numpy as np
 
 from gearmj.model.planetary_schema import MEMBERS
 from gearmj.system import TrainSystem, reduction
-from gearmj.system.compiled import SPUR, PackedMeshes, apply_meshes, slot_rows, write_slot_rows
+from gearmj.system.compiled import SPUR, PackedMeshes, packed_mesh_loads, slot_rows, write_slot_rows
 from gearmj.system.planetary import SystemPlanetary, member_sense
 
 
@@ -173,7 +173,7 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
         coefficients[e] = coefficient
         z[targets[e]] += coefficient * value
         rate[targets[e]] += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
-    apply_meshes(z, rate, clock, 1.0, loads, ints, floats, work)
+    packed_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
     if hold.shape[0]:
         along = 0.0
         for i in range(n):
