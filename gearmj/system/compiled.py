@@ -36,7 +36,8 @@ MAX_ENTRIES = 32
 #: address, damping-table address, phase mode, pinion-hinge address, and for a spur mesh its contact law
 #: (:mod:`gearmj.mesh.contact`), coast slots, coast-table address, per-pair table address and the address of its
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
-#: of its stiffness factors (0: none) and their address
+#: of its stiffness factors (0: none) and their address. A linear spur mesh has one entry per distinct state slot, the
+#: selection entries on a slot summed (:func:`write_slot_rows`; its mesh rows unused)
 INT_BLOCK = 2 + 2 * MAX_ENTRIES + 18
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
@@ -51,9 +52,9 @@ COMPOSED = TAIL + 15
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
-#: then for a spur mesh per entry its load per unit normal load, friction force and the two friction moments
-#: and for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad); for a helical mesh
-#: with errors the period of its error loads (m) at CONTACT
+#: then for a linear spur mesh per entry (distinct slot) its load per unit normal load, friction force and the two
+#: friction moments; for a spur mesh with a contact law the backlash gap (m) and operating pressure angle (rad); for a
+#: helical mesh with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
 CONTACT = LOADS + 4 * MAX_ENTRIES
 FLOAT_BLOCK = CONTACT + 2
@@ -114,9 +115,11 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
             table = condensed_tables(np.asarray(mesh.tables, dtype=np.float64))  # over the error period, if any
             ints[m, TAIL:TAIL + 3] = mesh.cycle.pairs, table.shape[0], table.ctypes.data
             tables.append(table)
-            load_rows = spur_load_rows(mesh.pinion_radius, mesh.gear_radius)
-            floats[m, LOADS:LOADS + 4 * count] = (mesh.selection[rows, slots][:, None] * load_rows[rows]).ravel()
-            if mesh.nonlinear:  # the contact law needs the per-pair tables (over the error period) and the coast flanks
+            if not mesh.nonlinear:  # the linear law reads one load row per distinct slot
+                load_rows = spur_load_rows(mesh.pinion_radius, mesh.gear_radius)
+                write_slot_rows(ints[m], floats[m], *slot_sums(ints[m, 2:2 + count],
+                                                               mesh.selection[rows, slots][:, None] * load_rows[rows]))
+            else:  # the contact law needs the per-pair tables (over the error period) and the coast flanks
                 full = np.ascontiguousarray(mesh.tables, dtype=np.float64)
                 coast = np.ascontiguousarray(coast_over_period(mesh), dtype=np.float64)
                 hold = np.full(full.shape[1] + coast.shape[1], -1, dtype=np.int64)
@@ -161,16 +164,39 @@ def pack_meshes(system, addresses=None, phase: str = "nominal") -> PackedMeshes:
                         tuple(holds))
 
 
+def slot_sums(slots: np.ndarray, entry_rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct state ``slots`` (U,) of a mesh's selection entries and the entries' rows (E, k) summed per slot
+    (U, k): the same sums over the entries, grouped by slot (equal to round-off)."""
+    slots_u, column = np.unique(slots, return_inverse=True)
+    sums = np.zeros((len(slots_u), entry_rows.shape[1]))
+    np.add.at(sums, column, entry_rows)
+    return np.ascontiguousarray(slots_u, dtype=np.int64), sums
+
+
+def write_slot_rows(ints: np.ndarray, floats: np.ndarray, slots: np.ndarray, rows: np.ndarray) -> None:
+    """Write a linear spur mesh's distinct state ``slots`` (U,) as its entries and their (U, 4) load rows at
+    :data:`LOADS` into its blocks (a train mesh in rotated frames has 10-14 selection entries on 6-8 slots)."""
+    if len(slots) > MAX_ENTRIES:
+        raise ValueError(f"a spur mesh reading {len(slots)} state slots does not fit the block (at most {MAX_ENTRIES})")
+    ints[1], ints[2:TAIL], floats[:MAX_ENTRIES], floats[LOADS:CONTACT] = len(slots), 0, 0.0, 0.0
+    ints[2:2 + len(slots)] = slots
+    floats[LOADS:LOADS + 4 * len(slots)] = np.ravel(rows)
+
+
+def slot_rows(ints: np.ndarray, floats: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct state slots (U,) of a linear spur mesh's blocks and their (U, 4) load rows."""
+    count = ints[1]
+    return ints[2:2 + count].copy(), floats[LOADS:LOADS + 4 * count].reshape(count, 4).copy()
+
+
 def composed_factors(factors: np.ndarray, rows: np.ndarray, slots: np.ndarray, coefficients: np.ndarray):
     """The distinct state slots U of a helical mesh's selection entries (mesh row, slot, coefficient) and its
     stiffness factors (P, 2, 12, r) composed with the selection S (12 x U): (P, 2, U, r) = S^T L_j, S^T R_j, so that
     the loads on the slots are -sum_j w_j (S^T L_j) (S^T R_j)^T (q + beta q') over the slots' own coordinates
     (the same K_j = L_j R_j^T, summed in another order: equal to round-off)."""
-    slots_u, column = np.unique(slots, return_inverse=True)
-    selection = np.zeros((12, len(slots_u)))
-    np.add.at(selection, (rows, column), coefficients)
-    composed = np.einsum("au,jsak->jsuk", selection, factors)
-    return np.ascontiguousarray(slots_u, dtype=np.int64), np.ascontiguousarray(composed)
+    slots_u, selection_t = slot_sums(slots, coefficients[:, None] * np.eye(12)[rows])
+    composed = np.einsum("ua,jsak->jsuk", selection_t, factors)
+    return slots_u, np.ascontiguousarray(composed)
 
 
 @numba.njit(cache=True, inline="always")
@@ -205,13 +231,29 @@ def proportional_damping(stiffness: np.ndarray, damping: np.ndarray) -> float:
     return beta if exact and beta >= 0.0 else -1.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray, ints: np.ndarray,
                  floats: np.ndarray, work: np.ndarray) -> None:
     """Add the loads of every packed mesh at the state (``q``, ``q_rate``) and ``clock`` (s) to ``out``.
 
-    Allocation-free; ``work`` is a (4, 12) scratch array. ``forced`` scales the unloaded-error excitation.
+    Allocation-free; ``work`` is a (4, 12) scratch array. ``forced`` scales the unloaded-error excitation. The
+    arrays must be contiguous (ValueError otherwise): inlined into compiled callers, this hands them to
+    :func:`packed_mesh_loads` as ``carray`` views without a reference count, since numba's atomic reference counting
+    of numpy array arguments costs about 100 ns per call (the lumped RK4 step of a spur pair 1.70 -> 1.25 us,
+    bit-identical).
     """
+    n, size = q.shape[0], out.shape[0]
+    if q.strides[0] != 8 or q_rate.strides[0] != 8 or out.strides[0] != 8:
+        raise ValueError("apply_meshes needs contiguous state arrays")
+    packed_mesh_loads(carray(f64_at(q.ctypes.data), (n,)), carray(f64_at(q_rate.ctypes.data), (n,)), clock, forced,
+                      carray(f64_at(out.ctypes.data), (size,)), carray(i64_at(ints.ctypes.data), ints.shape),
+                      carray(f64_at(floats.ctypes.data), floats.shape), carray(f64_at(work.ctypes.data), (4, 12)))
+
+
+@numba.njit(cache=True)
+def packed_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray,
+                      ints: np.ndarray, floats: np.ndarray, work: np.ndarray) -> None:
+    """:func:`apply_meshes` on its arrays as given."""
     local, local_rate, loads = work[0], work[1], work[2]
     base, tail = MAX_ENTRIES, TAIL
     for m in range(ints.shape[0]):
@@ -222,7 +264,7 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
         else:
             roll, roll_rate = r_bp * q[ints[m, tail + 5]] + floats[m, base + 4], r_bp * q_rate[ints[m, tail + 5]]
         linear = ints[m, tail + 6] == LINEAR
-        if ints[m, 0] == SPUR and linear:  # delta along the entries' load rows, the loads back along them
+        if ints[m, 0] == SPUR and linear:  # delta along the slots' load rows, the loads back along them
             delta, delta_rate = 0.0, 0.0
             for k in range(count):
                 a = floats[m, LOADS + 4 * k]
