@@ -103,6 +103,7 @@ def test_stacked_exponentials_match_expm():
             assert np.abs(a - exact).max() < tolerance * np.abs(exact).max()
 
 
+@pytest.mark.slow
 def test_whole_period_magnus_shooting_lands_on_the_kernel_orbit():
     """Consistency (a second route to the same fixed point): a planetary train without cyclic symmetry (the bundled
     two-stage train, a spur pair behind the set) shot over the whole period by the engine's Magnus start and
