@@ -22,9 +22,11 @@ from gearmj.studies.run import RunOptions
 #: the outputs compared for a pair (DESIGN.md harmonic output names); a train compares all its linear outputs
 OUTPUTS = ("dte_m", "xp_m", "xg_m", "yp_m", "yg_m", "fpbx_n", "fpby_n", "fgbx_n", "fgby_n",
            "zp_m", "zg_m", "fpbz_n", "fgbz_n")
-#: amplitudes below this fraction of the largest one of the same unit count as round-off (e.g. the OLOA
-#: motion at mu = 0, exactly 0 in the lumped engine, 1e-21 of x in MuJoCo)
-ROUNDOFF = 1e-9
+#: outputs whose lines stay below this fraction of the largest line of the same unit are zero in the model (the
+#: OLOA motion at mu = 0: exactly 0 in the lumped engine, 1e-21 of x in MuJoCo) or cancelled by symmetry (a
+#: phased planetary set's carrier tilting moment: 1e-13 N m lumped, 2e-11 N m in MuJoCo's exact dynamics, against
+#: pin couples of 0.8 N m); their differences are measured against this floor
+NEGLIGIBLE = 1e-6
 
 
 def relative_difference(a: np.ndarray, b: np.ndarray, floor: float = 0.0) -> float:
@@ -52,8 +54,8 @@ def compare_results(mj: RunResult, lumped: RunResult, orders: int, outputs: list
     """The ``gearmj compare`` JSON: per output (a train: per output and mesh, ``"<mesh>/<output>"``) the first
     ``orders`` amplitudes of both engines and their relative difference, the time-history difference, and the
     maximum over outputs. Differences are relative to the largest line of that output's spectrum over all meshes
-    and at least :data:`ROUNDOFF` of the largest line of any output of the same unit; time-history differences
-    to the output's peak-to-peak and at least :data:`ROUNDOFF` of the largest peak-to-peak of the same unit (an
+    and at least :data:`NEGLIGIBLE` of the largest line of any output of the same unit; time-history differences
+    to the output's peak-to-peak and at least :data:`NEGLIGIBLE` of the largest peak-to-peak of the same unit (an
     output that vanishes by symmetry, e.g. a planetary ring's bearing force cancelled by the mesh phasing, would
     otherwise divide its round-off difference by its own round-off). ``outputs``: the outputs compared (default: a
     pair's :data:`OUTPUTS`, a train's all)."""
@@ -73,11 +75,11 @@ def compare_results(mj: RunResult, lumped: RunResult, orders: int, outputs: list
     for mesh, table in meshes_lumped.items():
         for name in names:
             a, b = np.asarray(meshes_mj[mesh][name][:orders]), np.asarray(table[name][:orders])
-            floor = max(scale[name], ROUNDOFF * largest[name.rsplit("_", 1)[1]])
+            floor = max(scale[name], NEGLIGIBLE * largest[name.rsplit("_", 1)[1]])
             per_output[name if single else f"{mesh}/{name}"] = {
                 "mujoco": a, "lumped": b, "relative_difference": relative_difference(a, b, floor),
                 "time_history_difference": history_difference(mj, lumped, name,
-                                                              ROUNDOFF * spread[name.rsplit("_", 1)[1]])}
+                                                              NEGLIGIBLE * spread[name.rsplit("_", 1)[1]])}
     return {"max_relative_difference": max(v["relative_difference"] for v in per_output.values()),
             "max_time_history_difference": max(v["time_history_difference"] for v in per_output.values()),
             "orders": orders, "mesh_frequency_hz": mj.mesh_frequency_hz,
