@@ -31,7 +31,7 @@ TEETH = (29, 25, 79)
 def test_mujoco_matches_lumped_on_a_star_set_to_round_off(tmp_path):
     """Consistency: carrier held rigidly, ring out, Coulomb 0.1, 3000 rpm: every output of every mesh at orders 1-5
     (central members' bearing forces in the carrier frame, pins, mesh deflections, the ring's output) agrees to
-    1e-8 (measured ~1e-11)."""
+    1e-8 (measured 5.2e-10)."""
     train = load_train(lin_parker_train(tmp_path, 3, teeth=TEETH, held="carrier", hold=None, mu=0.1, speed=3000.0,
                                         single_pair=3e8))
     result = compare(train, orders=5)
