@@ -66,6 +66,43 @@ def summarise_warnings(axis: str, values: Sequence[float], messages: Sequence[Se
     return lines
 
 
+@dataclass
+class SweepRows:
+    """The rows of a sweep gathered run by run (:meth:`add`: one :class:`gearmj.analysis.result.RunResult` per swept
+    value, in order) and turned into a :class:`SweepResult` (:meth:`result`)."""
+
+    harmonics: dict = field(default_factory=dict)
+    multipliers: list = field(default_factory=list)
+    messages: list = field(default_factory=list)
+    separation: list = field(default_factory=list)
+    means: dict | None = None                # {output: [mean per value]} when kept (SweepRows(means={}))
+
+    def add(self, run) -> None:
+        """Keep the complex mesh-order harmonics, the largest Floquet multiplier, the warnings and whether a tooth
+        pair separated (None when the run has no pair loads) of the run at the next value."""
+        from gearmj.analysis.quantities import separation_mask
+
+        for mesh, spectra in run.mesh_complex_harmonics().items():
+            for name, harmonic in spectra.items():
+                self.harmonics.setdefault(mesh, {}).setdefault(name, []).append(harmonic)
+        self.multipliers.append(run.max_floquet_multiplier)
+        self.messages.append(run.warnings)
+        mask = separation_mask(run.outputs)
+        self.separation.append(None if mask is None else bool(mask.any()))
+        if self.means is not None:
+            for name, values in run.outputs.items():
+                self.means.setdefault(name, []).append(float(np.mean(values)))
+
+    def result(self, axis: str, values: np.ndarray, method: str) -> "SweepResult":
+        """The sweep of the runs added at ``values`` (SI) of ``axis``: one mesh's table flat, several by mesh."""
+        table = {mesh: {name: np.array(row) for name, row in spectra.items()} for mesh, spectra in self.harmonics.items()}
+        table = next(iter(table.values())) if len(table) == 1 else table
+        return SweepResult(axis, values, table, np.array(self.multipliers, dtype=float),
+                           summarise_warnings(axis, values, self.messages),
+                           None if None in self.separation else np.array(self.separation), method=method,
+                           means={name: np.array(row) for name, row in (self.means or {}).items()})
+
+
 @dataclass(frozen=True)
 class SweepResult(Exportable):
     """Steady-state mesh harmonics over the swept ``values`` (SI) of ``axis`` (speed, torque, mu).
@@ -75,7 +112,8 @@ class SweepResult(Exportable):
     ``separation`` per value True where a tooth pair's load turned negative (None when not known);
     ``method`` the steady-state method that ran and ``method_reason`` why ("requested", or the predicted costs of
     ``auto``); ``complex_harmonics`` as ``harmonics`` with phases (empty when the method gave amplitudes only; given complex
-    ``harmonics``, their amplitudes are kept there and the complex values here).
+    ``harmonics``, their amplitudes are kept there and the complex values here); ``means[name]`` the steady-state mean
+    of each output per value, SI (empty when the sweep does not keep them).
     """
 
     axis: str
@@ -87,6 +125,7 @@ class SweepResult(Exportable):
     complex_harmonics: dict = field(default_factory=dict, repr=False)
     method: str = ""
     method_reason: str = "requested"
+    means: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         tables = per_mesh(self.harmonics)
@@ -116,6 +155,8 @@ class SweepResult(Exportable):
             payload["separation"] = self.separation
         if self.complex_harmonics:
             payload["harmonic_phases_rad"] = map_tables(self.complex_harmonics, np.angle)
+        if self.means:
+            payload["means"] = self.means
         return payload
 
     def columns(self) -> dict[str, np.ndarray]:
@@ -133,12 +174,14 @@ class SweepResult(Exportable):
             for name, amplitudes in table.items():
                 for k in range(np.asarray(amplitudes).shape[1]):
                     columns[f"{prefix}{name}_h{k + 1}"] = np.asarray(amplitudes)[:, k]
+        columns |= {f"{name}_mean": np.asarray(values) for name, values in self.means.items()}
         return columns
 
     def to_dataframe(self):
         """:meth:`columns` as a DataFrame, ``attrs["units"]`` giving each column's unit."""
         columns = self.columns()
-        units = {name: unit_of(name.rsplit("_h", 1)[0]) for name in columns}
+        units = {name: unit_of(name.removesuffix("_mean") if name.endswith("_mean") else name.rsplit("_h", 1)[0])
+                 for name in columns}
         units.update({AXIS_UNITS[self.axis][0]: unit_of(AXIS_UNITS[self.axis][0]), "speed_rpm": "rpm",
                       "max_floquet_multiplier": ""})
         return frame(columns, units)
@@ -160,6 +203,8 @@ class SweepResult(Exportable):
         if self.separation is not None:
             data["separation"] = variable("value", np.asarray(self.separation, bool).astype(np.int8), "separation",
                                           "", "tooth separation (1) in the steady state")
+        data |= {f"mean_{n}": variable("value", np.asarray(v), n, unit_of(n), f"{describe(n)}, steady-state mean")
+                 for n, v in self.means.items()}
         orders = np.asarray(next(iter(meshes.values()))[names[0]]).shape[1]
         coords = {"value": ("value", np.asarray(self.values), {"units": unit_of(key), "long_name": label}),
                   "mesh": ("mesh", list(meshes), {"units": "", "long_name": "mesh"}),

@@ -119,7 +119,8 @@ def text_report(result) -> str:
     meshes = result.mesh_harmonics()
     for mesh, table in meshes.items():
         if len(meshes) == 1:
-            names = [n for n in ("dte_m", "fpbx_n", "fpby_n") if n in table]
+            names = [n for n in ("dte_m", "fpbx_n", "fpby_n") if n in table] or [
+                n for n in table if n.endswith(("_planet1_m", "_sun_fz_n"))]  # a helical set: compressions, thrust
             columns += [(f"{name} n=1", table[name][:, 0]) for name in names]
         else:
             names = [f"{mesh}_dte_m"] + [n for n in table if n.endswith(("_fx_n", "_fy_n"))][:2]

@@ -14,8 +14,7 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
-from gearmj.analysis.quantities import separation_mask
-from gearmj.analysis.sweeps import SweepResult, summarise_warnings
+from gearmj.analysis.sweeps import SweepResult, SweepRows, summarise_warnings
 from gearmj.blas import single_blas_thread
 from gearmj.errors import ModelError
 from gearmj.friction import depends_on_speed
@@ -191,29 +190,17 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
     shared = axis == "speed" and bool(train.planetary)  # the sets' reduction does not depend on speed (see below)
     from tqdm import tqdm
 
-    rows: dict = {}
-    multipliers, messages, separation = [], [], []
+    rows = SweepRows()
     for value in tqdm(values, disable=not progress, desc=f"{method} sweep", unit="pt"):
         system = build(value)
         if shared and basis is None:
             # the relative coordinates of a train with planetary sets are the same at every speed (the rigid
             # rotation scales with it, and the kernel's hold of it depends on its direction only)
             basis = reduction(system)
-        result = run_lumped(train, dof, method, cycles, steps_per_cycle, orders, system=system,
+        rows.add(run_lumped(train, dof, method, cycles, steps_per_cycle, orders, system=system,
                             frequencies=frequencies, periodic=None if scaled is None else scaled(value),
-                            basis=basis if scaled is not None or shared else None, order_spectrum=False)
-        for mesh, spectra in result.mesh_complex_harmonics().items():
-            for name, harmonic in spectra.items():
-                rows.setdefault(mesh, {}).setdefault(name, []).append(harmonic)
-        multipliers.append(result.max_floquet_multiplier)
-        messages.append(result.warnings)
-        mask = separation_mask(result.outputs)
-        separation.append(None if mask is None else bool(mask.any()))
-    table = {mesh: {name: np.array(row) for name, row in spectra.items()} for mesh, spectra in rows.items()}
-    table = next(iter(table.values())) if len(table) == 1 else table
-    return SweepResult(axis, values, table, np.array(multipliers, dtype=float),
-                       summarise_warnings(axis, values, messages),
-                       None if None in separation else np.array(separation), method=method)
+                            basis=basis if scaled is not None or shared else None, order_spectrum=False))
+    return rows.result(axis, values, method)
 
 
 def _hbm(train: GearTrain, axis: str, dof: int | None, values: np.ndarray, orders: int,

@@ -29,6 +29,7 @@ from gearmj.analysis.result import RunResult
 from gearmj.analysis.spectra import mesh_harmonics
 from gearmj.errors import ModelError
 from gearmj.lumped.shooting import periodic_steady_state
+from gearmj.planetary.helical_set import HelicalSet
 from gearmj.planetary.helical_system import HelicalPlanetaryLTV, helical_planetary_system
 from gearmj.system.outputs import assumption_warnings
 from gearmj.system.timestep import check_rk4_stability
@@ -84,11 +85,12 @@ class HelicalRun:
         return self.ltv.system.period / self.steps
 
 
-def helical_setup(train, engine: str, options) -> HelicalRun:
-    """The checked set of ``train``, its LTV system and the RK4 step (``solver.steps_per_cycle`` per period)."""
+def helical_setup(train, engine: str, options, helical: HelicalSet | None = None) -> HelicalRun:
+    """The checked set of ``train``, its LTV system and the RK4 step (``solver.steps_per_cycle`` per period);
+    ``helical`` the set's parameters when already built (a sweep shares them over speed)."""
     part = helical_part(train)
     check_options(part, engine, options)
-    ltv = helical_planetary_system(part.pset)
+    ltv = helical_planetary_system(part.pset, helical=helical)
     run = HelicalRun(part, ltv, options.steps_per_cycle or train.solver.steps_per_cycle, highest_frequency(ltv.system))
     check_rk4_stability(run.h, run.f_max)
     return run
@@ -123,12 +125,13 @@ def averaged_frequencies(system) -> np.ndarray:
     return np.sort(np.sqrt(np.clip(values, 0.0, None))) / (2 * np.pi)
 
 
-def run_helical_set(train, engine: str, options) -> RunResult:
-    """The steady-state run of the helical set of ``train`` on the lumped engine (module doc)."""
+def run_helical_set(train, engine: str, options, helical: HelicalSet | None = None) -> RunResult:
+    """The steady-state run of the helical set of ``train`` on the lumped engine (module doc); ``helical`` as for
+    :func:`helical_setup`."""
     if engine != "lumped":
         raise ModelError(f"engine = {engine!r}: this is the lumped run of a helical set (MuJoCo: "
                          "gearmj.studies.helical_mujoco).")
-    run = helical_setup(train, engine, options)
+    run = helical_setup(train, engine, options, helical)
     steady = periodic_steady_state(run.ltv.system, run.steps)
     trajectory = steady.trajectory
     return helical_result(run, "lumped", trajectory.time[:-1], trajectory.q[:-1], trajectory.q_rate[:-1], 1,

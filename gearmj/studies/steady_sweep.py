@@ -77,6 +77,12 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float | str],
     values = swept_values(axis, values)
     for value in values[[0, -1]]:
         check_value(model, axis, value)
+    if isinstance(model, GearTrain) and model.planetary:  # a helical set: its six-DOF model (docs/planetary.md)
+        from gearmj.planetary.helical_run import helical_part
+        from gearmj.planetary.helical_sweep import helical_sweep
+
+        if helical_part(model) is not None:
+            return helical_sweep(model, axis, values, options)
     if options.direction is not None or uses_contact_law(model):
         return _contact_sweep(model, axis, values, options)
     options, reason = chosen_method(model, axis, values, options)
