@@ -156,8 +156,8 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     ``laws=False`` leaves the mesh laws out (a scene)."""
     if part.pset.helix is not None:
         raise ModelError(f"planetary.{part.name}: a helical set is not part of the train system yet (its members "
-                         "have six degrees of freedom); gearmj run (both engines), compare, campbell and info take it "
-                         "by itself (docs/planetary.md, helical sets).")
+                         "have six degrees of freedom); gearmj run (both engines), compare, campbell, info and sweep "
+                         "(lumped) take it by itself (docs/planetary.md, helical sets).")
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None

@@ -1,0 +1,88 @@
+"""Steady-state sweeps of a helical planetary set (gearmj.planetary.helical_sweep) on the bundled planetary_helical.
+
+Independent: the torque sweep's mean sun thrust against T tan(beta_b) / r_bs (ISO 21771 closed form) and its
+linearity in T; the speed sweep's resonance peak against the natural frequency of the Campbell diagram (the modal
+analysis of the time-averaged set, not the forced solver). Consistency: a sweep value against ``gearmj run`` of the
+file at that speed (the shared, speed-scaled set against a set built at that speed).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import gearmj
+from gearmj.cli import main
+from gearmj.errors import ModelError
+from gearmj.planetary.helical_campbell import helical_campbell
+from gearmj.studies.steady_sweep import SweepOptions
+
+from test_planetary_helical_train import HELICAL, closed_forms
+
+#: carrier-frame mesh order per sun revolution, ring held: z_s z_r / (z_s + z_r) = 28 * 80 / 108
+MESH_ORDER = 28 * 80 / 108
+
+
+@pytest.mark.parametrize("options, message", [
+    (SweepOptions(method="hbm"), "--method hbm is not available"),
+    (SweepOptions(dof=12), "--dof 12: leave --dof out"),
+    (SweepOptions(jobs=2), "runs in this process"),
+    (SweepOptions(direction="up"), "leave out --cycles and --direction"),
+])
+def test_what_a_helical_sweep_does_not_take_is_refused(options, message):
+    with pytest.raises(ModelError, match=message):
+        gearmj.sweep(gearmj.load(HELICAL), "speed", ["3000 rpm"], options)
+
+
+@pytest.mark.slow
+def test_a_speed_sweep_value_is_the_run_at_that_speed(capsys):
+    """Consistency: ``gearmj sweep --json`` at 2500 and 3000 rpm (the set built once and its speeds scaled) equals
+    ``gearmj run`` of the file with drive.speed set there (the set built at that speed), to round-off."""
+    assert main(["sweep", str(HELICAL), "--speed", "2500:3000:2 rpm", "--harmonics", "4", "--json"]) == 0
+    swept = json.loads(capsys.readouterr().out)
+    for j, speed in enumerate(("2500 rpm", "3000 rpm")):
+        run = gearmj.run(gearmj.load(HELICAL, **{"drive.speed": speed}), "lumped")
+        assert swept["max_floquet_multiplier"][j] == pytest.approx(run.max_floquet_multiplier, rel=1e-12)
+        for unit in ("_n", "_m", "_rad"):
+            names = [n for n in run.harmonics if n.endswith(unit)]
+            scale = max(np.max(run.harmonics[n][:4]) for n in names)
+            error = max(np.max(np.abs(np.array(swept["harmonics"][n][j]) - run.harmonics[n][:4])) for n in names)
+            assert error < 1e-9 * scale, (speed, unit, error / scale)
+            assert max(abs(swept["means"][n][j] - np.mean(run.outputs[n])) for n in names) < 1e-9 * max(
+                abs(np.mean(run.outputs[n])) for n in names)
+
+
+@pytest.mark.slow
+def test_torque_sweep_mean_thrust_is_t_tan_beta_b_over_r_bs():
+    """Independent: frictionless, the mean sun thrust is T tan(beta_b) / r_bs at every torque (measured -4.9e-6, the
+    turning frame's known linearisation; linear in T to 1e-12), the ring's opposite."""
+    model = gearmj.load(HELICAL, **{"friction.mu": 0.0})
+    sweep = gearmj.sweep(model, "torque", ["100 N*m", "400 N*m"])
+    expected = closed_forms()["thrust"] * sweep.values / 200.0
+    thrust = sweep.means["stage_sun_fz_n"]
+    assert np.max(np.abs(thrust / expected - 1)) < 1e-5
+    assert thrust[1] / thrust[0] == pytest.approx(4.0, rel=1e-9)
+    assert np.max(np.abs(sweep.means["stage_ring_fz_n"] / expected + 1)) < 3e-5
+
+
+@pytest.mark.slow
+def test_speed_sweep_peaks_where_the_mesh_frequency_meets_a_natural_frequency():
+    """Independent: lightly damped (zeta 0.5 %), the first mesh order of the sun's axial force peaks where the mesh
+    frequency equals the 1680 Hz rotational-axial frequency of the Campbell diagram (modal analysis of the
+    time-averaged set), within the sweep's 5 rpm (1.7 Hz) resolution; measured 1678.3 Hz at 4855 rpm against the
+    crossing at 4859.9 rpm. (At the file's 2 % damping the peak sits 0.4 % lower: damping and the other modes.)"""
+    model = gearmj.load(HELICAL, **{"damping.mesh_ratio": 0.005, "damping.bearing_ratio": 0.005})
+    rpm = np.arange(4820.0, 4891.0, 5.0)
+    sweep = gearmj.sweep(model, "speed", [f"{v} rpm" for v in rpm], SweepOptions(harmonics=1, steps_per_cycle=192))
+    peak = int(np.argmax(sweep.harmonics["stage_sun_fz_n"][:, 0]))
+    assert 0 < peak < len(rpm) - 1  # a peak inside the range, not an edge
+    f_mesh = rpm[peak] / 60.0 * MESH_ORDER
+    diagram, _ = helical_campbell(model, np.array([rpm[peak] - 1.0, rpm[peak]]) * math.pi / 30, 1)
+    nearest = np.min(np.abs(diagram.natural_frequencies_hz[-1] - f_mesh))
+    resolution = 5.0 / 60.0 * MESH_ORDER
+    assert nearest < 1.5 * resolution, (f_mesh, nearest)
+    crossing = helical_campbell(model, np.array([4700.0, 5000.0]) * math.pi / 30, 1)[0].crossings
+    assert min(abs(c.speed_rpm - rpm[peak]) for c in crossing) < 1.5 * 5.0
