@@ -23,6 +23,7 @@ import dataclasses
 import numpy as np
 
 from gearmj.analysis.sweeps import SweepResult, SweepRows
+from gearmj.blas import single_blas_thread
 from gearmj.errors import ModelError
 from gearmj.planetary.helical_campbell import at_speed
 from gearmj.planetary.helical_run import helical_part, run_helical_set
@@ -52,6 +53,7 @@ def set_at_speed(helical: HelicalSet, factor: float) -> HelicalSet:
     return dataclasses.replace(helical, params=at_speed(helical.params, factor), transverse=transverse)
 
 
+@single_blas_thread
 def helical_sweep(train, axis: str, values: np.ndarray, options) -> SweepResult:
     """Mesh-order harmonics of the helical set of ``train`` at each ``values`` (SI) of ``axis`` (module doc)."""
     from tqdm import tqdm
