@@ -66,6 +66,8 @@ def test_torque_sweep_mean_thrust_is_t_tan_beta_b_over_r_bs():
     assert np.max(np.abs(thrust / expected - 1)) < 1e-5
     assert thrust[1] / thrust[0] == pytest.approx(4.0, rel=1e-9)
     assert np.max(np.abs(sweep.means["stage_ring_fz_n"] / expected + 1)) < 3e-5
+    frame = sweep.to_dataframe()  # the means are columns with their units
+    assert np.array_equal(frame["stage_sun_fz_n_mean"], thrust) and frame.attrs["units"]["stage_sun_fz_n_mean"] == "N"
 
 
 @pytest.mark.slow

@@ -95,7 +95,8 @@ class SweepRows:
 
     def result(self, axis: str, values: np.ndarray, method: str) -> "SweepResult":
         """The sweep of the runs added at ``values`` (SI) of ``axis``: one mesh's table flat, several by mesh."""
-        table = {mesh: {name: np.array(row) for name, row in spectra.items()} for mesh, spectra in self.harmonics.items()}
+        table = {mesh: {name: np.array(row) for name, row in spectra.items()}
+                 for mesh, spectra in self.harmonics.items()}
         table = next(iter(table.values())) if len(table) == 1 else table
         return SweepResult(axis, values, table, np.array(self.multipliers, dtype=float),
                            summarise_warnings(axis, values, self.messages),

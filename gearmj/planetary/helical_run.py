@@ -15,7 +15,8 @@ tilting moments, pin axial forces and couples, mesh compressions) and each mesh'
 (:func:`helical_result`, which the MuJoCo run of :mod:`gearmj.studies.helical_mujoco` shares). Everything else is
 refused with one sentence: MuJoCo with a held sun, another mesh phase or the viewer, other stages or several sets,
 time integration, a motor drive, and (by :func:`gearmj.system.planetary.compile_set`) every analysis that compiles
-the train system (``gearmj campbell`` has its own path: :mod:`gearmj.planetary.helical_campbell`).
+the train system (``gearmj campbell`` and ``gearmj sweep`` have their own paths:
+:mod:`gearmj.planetary.helical_campbell`, :mod:`gearmj.planetary.helical_sweep`).
 """
 
 from __future__ import annotations

@@ -6,13 +6,14 @@ carrier-frame mesh period) of the train at that value (:func:`gearmj.lumped.swee
 torque with the set's member speeds and torques scaled, or every mesh's mu). The result is the
 :class:`gearmj.analysis.sweeps.SweepResult` of every other sweep: the complex harmonics of mesh orders 1..n of the
 set's outputs (one mesh, the sun-planet mesh 1's carrier-frame period), their steady-state means (``means``: the
-thrusts and tilting moments), the largest Floquet multiplier and the warnings per value, so ``--plot``, ``--json`` and ``to_dataframe()`` work unchanged.
+thrusts and tilting moments), the largest Floquet multiplier and the warnings per value, so ``--plot``, ``--json``
+and ``to_dataframe()`` work unchanged.
 
 Shared over a speed sweep: the set's geometry, static mesh analyses and contact-line parameters
 (:class:`gearmj.planetary.helical_set.HelicalSet`). With Coulomb friction and proportional damping nothing of them but
 the speeds depends on speed, so the set is built once and its speeds scaled (:func:`set_at_speed`, as the Campbell
-diagram does); a torque sweep rebuilds it (the loaded stiffness changes with load), a mu sweep too (mu enters the
-planar parameters). Refused with one sentence: another method than shooting, ``--dof`` other than 6, the study
+diagram does); a torque or mu sweep rebuilds it at every value (its static analyses are those of the value's
+load; sharing it over mu is not done). Refused with one sentence: another method than shooting, ``--dof`` other than 6, the study
 machinery (workers, ``--out``), ``--cycles`` and ``--direction`` (no contact law).
 """
 
