@@ -26,7 +26,7 @@ from gearmj.planetary.helical_lumped import (HelicalPlanetary, central_index, co
                                              mean_mesh_stiffness, out_of_plane_matrices, out_of_plane_rows,
                                              planar_embedding, time_invariant_parts)
 from gearmj.planetary.lumped import CENTRAL
-from gearmj.planetary.modes import RIGID_FRACTION, PlanetaryModes
+from gearmj.planetary.modes import RIGID_FRACTION, PlanetaryModes, mode_class
 from gearmj.planetary.reduction import Reduction, rigid_coordinates, spring_reduction
 
 KINDS = ("rigid", "rotational-axial", "translational-tilting", "planet")
@@ -73,13 +73,7 @@ def mode_kind(shape: np.ndarray, planets: int, tol: float = 1e-6) -> str:
     rotation_axial = np.abs(central[:, [2, 5]]).max() / scale      # z, u
     motion = shape[18:].reshape(planets, 6)
     identical = np.abs(motion - motion[0]).max() / scale
-    if in_plane < tol and rotation_axial < tol:
-        return "planet"
-    if in_plane < tol and identical < tol:
-        return "rotational-axial"
-    if rotation_axial < tol:
-        return "translational-tilting"
-    return "mixed"
+    return mode_class(in_plane, rotation_axial, identical, tol, ("planet", "rotational-axial", "translational-tilting"))
 
 
 def natural_modes(params: HelicalPlanetary) -> PlanetaryModes:

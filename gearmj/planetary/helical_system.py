@@ -76,8 +76,8 @@ class HelicalPlanetaryLTV:
         return self.helical.params
 
     def full_state(self, q: np.ndarray) -> np.ndarray:
-        """Physical coordinates (..., 6 (N + 3)) of reduced states (..., n), the rigid rotation left out."""
-        return q @ self.reduction.expansion.T
+        """Physical coordinates (..., 6 (N + 3)) of reduced states q (..., n) (:meth:`Reduction.full_state`)."""
+        return self.reduction.full_state(q)
 
     def mesh_loads(self, time: np.ndarray, q: np.ndarray) -> dict[str, np.ndarray]:
         """Total normal load of every mesh (N) along a trajectory (stiffness part; time in s, q reduced)."""

@@ -55,12 +55,20 @@ def mode_kind(shape: np.ndarray, planets: int, tol: float = 1e-6) -> str:
     rotation = np.abs(_central(shape, (2,))).max() / scale
     planet_motion = shape[9:].reshape(planets, 3)
     identical = np.abs(planet_motion - planet_motion[0]).max() / scale
+    return mode_class(translation, rotation, identical, tol, ("planet", "rotational", "translational"))
+
+
+def mode_class(translation: float, rotation: float, identical: float, tol: float, kinds: tuple[str, str, str]) -> str:
+    """Lin & Parker's classes from a shape's largest central translation and rotation and the largest difference
+    between the planets' motions (each relative to the shape): ``kinds`` = (planet, rotational, translational) mode
+    names, or ``"mixed"``. Planet modes move no central member; rotational modes move the planets alike and the
+    central members without translation; translational modes have no central rotation."""
     if translation < tol and rotation < tol:
-        return "planet"
+        return kinds[0]
     if translation < tol and identical < tol:
-        return "rotational"
+        return kinds[1]
     if rotation < tol:
-        return "translational"
+        return kinds[2]
     return "mixed"
 
 

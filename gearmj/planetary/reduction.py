@@ -66,6 +66,10 @@ class Reduction:
     names: tuple[str, ...]
     output_index: int | None = None  # full index of the eliminated rotation d (r_d = 1)
 
+    def full_state(self, q: np.ndarray) -> np.ndarray:
+        """Physical coordinates (..., n_full) of reduced states q (..., n), the rigid rotation left out."""
+        return q @ self.expansion.T
+
     def balanced(self, force: np.ndarray) -> np.ndarray:
         """``force`` plus the output member's load on coordinate d that makes r . F = 0 (no mean rigid
         acceleration: the ideal, frictionless reaction torque of the output)."""

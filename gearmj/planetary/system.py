@@ -57,8 +57,8 @@ class PlanetaryLTV:
     meshes: tuple[PhasedMesh, ...]
 
     def full_state(self, q: np.ndarray) -> np.ndarray:
-        """Physical coordinates (..., 3 (N + 3)) of reduced states q (..., n), the rigid rotation left out."""
-        return q @ self.reduction.expansion.T
+        """Physical coordinates (..., 3 (N + 3)) of reduced states q (..., n) (:meth:`Reduction.full_state`)."""
+        return self.reduction.full_state(q)
 
     def mesh_loads(self, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray) -> dict[str, np.ndarray]:
         """Total normal load of every mesh (N) along a trajectory, k(t) delta + c(t) delta' summed over pairs."""
