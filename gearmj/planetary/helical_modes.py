@@ -20,13 +20,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg
 
 from gearmj.planetary.helical_lumped import (HelicalPlanetary, central_index, coordinate_names, mass_matrix,
                                              mean_mesh_stiffness, out_of_plane_matrices, out_of_plane_rows,
                                              planar_embedding, time_invariant_parts)
 from gearmj.planetary.lumped import CENTRAL
-from gearmj.planetary.modes import RIGID_FRACTION, PlanetaryModes, mode_class
+from gearmj.planetary.modes import PlanetaryModes, classified_modes, mode_class
 from gearmj.planetary.reduction import Reduction, rigid_coordinates, spring_reduction
 
 KINDS = ("rigid", "rotational-axial", "translational-tilting", "planet")
@@ -81,14 +80,8 @@ def natural_modes(params: HelicalPlanetary) -> PlanetaryModes:
     if params.planar.carrier_speed != 0:
         raise ValueError("natural_modes needs carrier_speed = 0 (the carrier-frame terms are gyroscopic).")
     mass, _, stiffness, _ = time_invariant_parts(params)
-    stiffness = stiffness + mean_mesh_stiffness(params)
-    basis = free_basis(params)
-    values, vectors = scipy.linalg.eigh(basis.T @ stiffness @ basis, basis.T @ mass @ basis)
-    vectors = basis @ vectors
-    frequencies = np.sqrt(np.clip(values, 0.0, None)) / (2 * np.pi)
-    rigid = frequencies < RIGID_FRACTION * frequencies.max()
-    kinds = tuple("rigid" if rigid[i] else mode_kind(vectors[:, i], params.planets) for i in range(len(frequencies)))
-    return PlanetaryModes(frequencies, vectors, kinds)
+    return classified_modes(mass, stiffness + mean_mesh_stiffness(params), free_basis(params),
+                            lambda shape: mode_kind(shape, params.planets))
 
 
 def output_rotation(params: HelicalPlanetary) -> str:

@@ -77,12 +77,17 @@ def natural_modes(params: LumpedPlanetary) -> PlanetaryModes:
     if params.carrier_speed != 0:
         raise ValueError("natural_modes needs carrier_speed = 0; use rotating_frequencies for Omega_c != 0.")
     mass, _, stiffness = averaged_matrices(params)
-    basis = free_basis(params)
+    return classified_modes(mass, stiffness, free_basis(params), lambda shape: mode_kind(shape, params.planets))
+
+
+def classified_modes(mass: np.ndarray, stiffness: np.ndarray, basis: np.ndarray, kind) -> PlanetaryModes:
+    """Undamped modes of M q'' + K q = 0 on the columns of ``basis`` (the coordinates left free), each named by
+    ``kind(shape)`` or ``"rigid"`` below :data:`RIGID_FRACTION` of the highest frequency."""
     values, vectors = scipy.linalg.eigh(basis.T @ stiffness @ basis, basis.T @ mass @ basis)
     vectors = basis @ vectors
     frequencies = np.sqrt(np.clip(values, 0.0, None)) / (2 * np.pi)
     rigid = frequencies < RIGID_FRACTION * frequencies.max()
-    kinds = tuple("rigid" if rigid[i] else mode_kind(vectors[:, i], params.planets) for i in range(len(frequencies)))
+    kinds = tuple("rigid" if rigid[i] else kind(vectors[:, i]) for i in range(len(frequencies)))
     return PlanetaryModes(frequencies, vectors, kinds)
 
 
