@@ -147,11 +147,6 @@ class Simulation:
         """Every output of the system along a record (:func:`gearmj.system.evaluate`)."""
         return evaluate(self.system, time, *self.record(time, qpos, qvel))
 
-    def contact(self, time: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> dict:
-        """The ``contact`` blocks of the meshes with a contact law along a record
-        (:func:`gearmj.system.contact.record_contact`)."""
-        return record_contact(self.system, time, *self.record(time, qpos, qvel), located=self.events is not None)
-
     def first_dte(self, time: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
         return self.coordinates(time, qpos, qvel)[0] @ self.system.reference.dte_row(self.system.size)
 
@@ -209,14 +204,15 @@ def run_mujoco(system: TrainSystem, *, phase: str = "nominal", start: StartState
     sim.handle.detach()
     periods = min(ANALYSED_PERIODS, len(records))
     time, qpos, qvel = (np.concatenate([r[k] for r in records[-periods:]]) for k in range(3))
-    outputs = sim.outputs(time, qpos, qvel)
+    record = sim.record(time, qpos, qvel)
+    outputs = evaluate(system, time, *record)
     require_finite("the MuJoCo run", time, outputs)
     orders = solver.harmonics if harmonics is None else harmonics
     meshes = [(m.name, m.period, m.cycles) for m in system.meshes]
     spectra = mesh_harmonics(time, outputs, meshes, periods if common.period is not None else None, orders, steps)
-    contact = sim.contact(time, qpos, qvel)
-    warnings = contact_messages(contact) + assumption_warnings(outputs, multiplier, h, f_max, lowest_line_loads(
-        system, time, *sim.record(time, qpos, qvel)))
+    contact = record_contact(system, time, *record, located=sim.events is not None)
+    warnings = contact_messages(contact) + assumption_warnings(outputs, multiplier, h, f_max,
+                                                               lowest_line_loads(system, time, *record))
     if any(m.nonlinear and m.kind == "helical" for m in system.meshes):
         warnings.append("mesh.contact: the 12-DOF helical law's contact-line slices take the contact law at every RK4 "
                         "stage; their contact changes are not event-located.")
