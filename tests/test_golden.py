@@ -74,33 +74,45 @@ def _dig(tree: dict, path: tuple):
     return tree
 
 
+def _lines(run: dict) -> dict:
+    """{section: tree of channel lists} of a run: its ``harmonics`` and, when it has one, its spectrum amplitudes."""
+    spectrum = run.get("spectrum")
+    return {"harmonics": run["harmonics"]} | ({"spectrum": spectrum["amplitude"]} if isinstance(spectrum, dict) else {})
+
+
+def _without_lines(run: dict) -> dict:
+    """The run without its harmonics, their phases and the spectrum amplitudes (compared by :func:`compare_run`)."""
+    rest = {k: v for k, v in run.items() if k not in ("harmonics", "harmonic_phases_rad")}
+    if isinstance(rest.get("spectrum"), dict):
+        rest["spectrum"] = {k: v for k, v in rest["spectrum"].items() if k != "amplitude"}
+    return rest
+
+
+def _unit(path: tuple) -> str:
+    return path[-1].rsplit("_", 1)[-1]
+
+
 def compare_run(value: dict, golden: dict, where: str) -> None:
     """:func:`compare` with the harmonics and spectrum lines of a run held to the floor of their unit, negligible
     phases skipped."""
     if "harmonic_phases_rad" not in golden:
         return compare(value, golden, where)
     assert set(value) == set(golden), f"{where}: keys {sorted(set(value) ^ set(golden))}"
-    sections = {"harmonics": golden["harmonics"]} | {"spectrum": golden["spectrum"]["amplitude"]} \
-        if isinstance(golden.get("spectrum"), dict) else {"harmonics": golden["harmonics"]}
+    sections, mine = _lines(golden), _lines(value)
     floors: dict[str, float] = {}
     for tree in sections.values():
         for path, amplitudes in _channels(tree):
-            unit = path[-1].rsplit("_", 1)[-1]
-            floors[unit] = max(floors.get(unit, 0.0), LIST_ATOL * max(map(abs, amplitudes), default=0.0))
+            floors[_unit(path)] = max(floors.get(_unit(path), 0.0), LIST_ATOL * max(map(abs, amplitudes), default=0.0))
     for section, tree in sections.items():
-        mine = value["harmonics"] if section == "harmonics" else value["spectrum"]["amplitude"]
         for path, amplitudes in _channels(tree):
-            floor, name, lines = floors[path[-1].rsplit("_", 1)[-1]], f"{where}.{section}.{'.'.join(path)}", _dig(mine, path)
+            floor, name, lines = floors[_unit(path)], f"{where}.{section}.{'.'.join(path)}", _dig(mine[section], path)
             assert len(lines) == len(amplitudes), f"{name}: length"
             for k, (a, g) in enumerate(zip(lines, amplitudes)):
                 assert math.isclose(a, g, rel_tol=RTOL, abs_tol=floor), f"{name}[{k}]: {a!r} != {g!r}"
                 if section == "harmonics" and abs(g) > floor:
                     compare(_dig(value["harmonic_phases_rad"], path)[k], _dig(golden["harmonic_phases_rad"], path)[k],
                             f"{name} phase[{k}]", math.pi)
-    rest = [k for k in golden if k not in ("harmonics", "harmonic_phases_rad")]
-    strip = (lambda run: {k: (v if k != "spectrum" or not isinstance(v, dict) else
-                              {s: w for s, w in v.items() if s != "amplitude"}) for k, v in run.items() if k in rest})
-    compare(strip(value), strip(golden), where)
+    compare(_without_lines(value), _without_lines(golden), where)
 
 
 @pytest.mark.parametrize("name, command", [pytest.param(*case, marks=pytest.mark.slow) if case in SLOW_RUNS else case
