@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 
 import numpy as np
 import pytest
 
-from gearmj import ModelError
+from gearmj import AssumptionWarning, ModelError
 from gearmj.analysis.orders import TrackingOptions
 from gearmj.cli import main
 from gearmj.geometry.spur import spur_geometry
@@ -203,3 +204,28 @@ def test_campbell_lines_of_a_planetary_set_are_its_mesh_frequency():
     mesh = [o for o, label in zip(orders, labels) if "mesh order" in label]
     assert [label for label in labels if "mesh order" in label] == ["stage mesh order 1", "stage mesh order 2"]
     assert mesh == pytest.approx([80 * 28 / 108, 2 * 80 * 28 / 108], rel=1e-12)
+
+
+@pytest.mark.slow
+def test_a_helical_run_up_says_when_part_of_the_face_pulls():
+    """The linear 12-DOF helical law lets a slice of the contact lines pull; a run-up checks the slices along its
+    record at the meshes' actual roll, as a steady run does. The bundled helical pair at 100 lb-in (zeta_m 0.005)
+    ramped through its separating resonance (19000 -> 20200 rpm in 0.1 s) warns, with a lowest line load within
+    15 % of the steady shooting orbit's at 19600 rpm (consistency: measured -4338 vs -4134 N/m, the ramp crosses the
+    peak); the same pair ramped 15000 -> 16000 rpm, away from it, does not."""
+    light = ['operating.torque="100 lbf*in"', "damping.mesh_ratio=0.005"]
+    helical = MODELS / "nasa_art_helical.toml"
+    options = RunUpOptions(dof=12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AssumptionWarning)   # the K_Hbeta > 2 warning of the compilation
+        ramp = run_up(load_train(helical, light), parse_ramp("19000:20200rpm", "0.1s"), "lumped", options)
+        calm = run_up(load_train(helical, light), parse_ramp("15000:16000rpm", "0.05s"), "lumped", options)
+        steady = run_lumped(load_train(helical, light + ['operating.speed="19600 rpm"']), 12)
+
+    def lowest(warnings_: list[str]) -> float:
+        message = next(w for w in warnings_ if w.startswith("face separation"))
+        return float(message.split("line load of ")[1].split(" N/m")[0])
+
+    assert lowest(ramp.warnings) < 0
+    assert lowest(ramp.warnings) == pytest.approx(lowest(steady.warnings), rel=0.15)
+    assert not any("separation" in w for w in calm.warnings)

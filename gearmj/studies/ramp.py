@@ -30,6 +30,7 @@ from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 from gearmj.system import TrainSystem, assumption_warnings, compile_system, evaluate, static_state
 from gearmj.system.build import drive_hinge
+from gearmj.system.contact import lowest_line_loads
 from gearmj.system.drive import (RPM, DriveProfile, RunUpRecord, record_stride, rigid_motion, run_up_loads,
                                  run_up_timestep, shaft_angles, top_speed, tracked_orders)
 from gearmj.system.timestep import STEPS_PER_NATURAL_PERIOD, check_rk4_stability, highest_natural_frequency
@@ -119,8 +120,8 @@ def integrate(setup: RunUpSetup, engine: str, compiled: bool = True) -> RunUpRec
     return run_up_mujoco(*args, compiled=compiled)
 
 
-def record_outputs(setup: RunUpSetup, record: RunUpRecord) -> dict[str, np.ndarray]:
-    """Every output of the system about the rigid motion, and every shaft's absolute angle ``<shaft>_angle_rad``."""
+def relative_record(setup: RunUpSetup, record: RunUpRecord) -> tuple[np.ndarray, np.ndarray, dict, dict]:
+    """The record about the rigid motion (q, q') and every mesh's actual roll distance and its rate {mesh: (m, m/s)}."""
     system, drive = setup.system, setup.loads.drive
     if setup.profile.kind == "speed":
         angle, speed = setup.profile.angle(record.time), setup.profile.at(record.time)
@@ -129,8 +130,21 @@ def record_outputs(setup: RunUpSetup, record: RunUpRecord) -> dict[str, np.ndarr
     rigid, rigid_rate = rigid_motion(system, drive, angle, speed)
     roll = {m.name: m.pinion_radius * record.q[:, m.pinion_hinge] + m.roll_offset for m in system.meshes}
     rate = {m.name: m.pinion_radius * record.q_rate[:, m.pinion_hinge] for m in system.meshes}
-    outputs = evaluate(system, record.time, record.q - rigid, record.q_rate - rigid_rate, roll, rate)
+    return record.q - rigid, record.q_rate - rigid_rate, roll, rate
+
+
+def record_outputs(setup: RunUpSetup, record: RunUpRecord) -> dict[str, np.ndarray]:
+    """Every output of the system about the rigid motion, and every shaft's absolute angle ``<shaft>_angle_rad``."""
+    system = setup.system
+    outputs = evaluate(system, record.time, *relative_record(setup, record))
     return outputs | {f"{shaft}_angle_rad": record.q[:, hinge] for shaft, hinge in shaft_angles(system).items()}
+
+
+def face_line_loads(setup: RunUpSetup, record: RunUpRecord) -> dict[str, float]:
+    """The smallest slice line load (N/m) of every linear 12-DOF helical mesh along the run-up
+    (:func:`gearmj.system.contact.lowest_line_loads` at the meshes' actual roll): negative where the face pulls."""
+    q, q_rate, roll, _ = relative_record(setup, record)
+    return lowest_line_loads(setup.system, record.time, q, q_rate, roll)
 
 
 def run_up(model: GearPair | GearTrain, profile: DriveProfile, engine: str | None = None,
@@ -153,7 +167,8 @@ def run_up(model: GearPair | GearTrain, profile: DriveProfile, engine: str | Non
     max_order = (options.mesh_orders + 0.5) * max(t.drive_order for t in tracks) / options.mesh_orders
     speed = record.q_rate[:, drive]
     followed, notes = order_tracks(record.time, chosen, angles, tracks, options.tracking)
-    warnings = list(setup.notes) + assumption_warnings(outputs, None, setup.h, setup.f_max) + notes
+    warnings = list(setup.notes) + assumption_warnings(outputs, None, setup.h, setup.f_max,
+                                                       face_line_loads(setup, record)) + notes
     warnings += _resolution_warning(setup, speed)
     analysis = {"profile": setup.profile.to_dict(), "timestep_s": setup.h, "record_step_s": setup.h * setup.stride,
                 "steps": len(setup.commands), "drive_speed_rpm": {"times_s": record.time[::64].tolist(),
