@@ -17,7 +17,8 @@ with two Gauss points (Iserles & Norsett 1999; Blanes, Casas & Ros 2000):
     Omega = h/2 (A_1 + A_2) + sqrt(3) h^2 / 12 [A_2, A_1],   w(t + h) = exp(Omega) w(t)
 
 on the augmented matrix [[A, b], [0, 0]], which also carries the particular part; where a cell spans many steps (low
-speeds), two such pieces are joined into one sixth-order piece (:func:`interval_map`). The matrix exponential is exact
+speeds), two such pieces are joined into one sixth-order piece, and where the coefficients barely change, several
+pieces into one (:mod:`gearmj.lumped.unequal_pieces`). The matrix exponential is exact
 for the frozen dynamics, so the piece may span several periods of the highest natural frequency: the map costs a
 few dozen small exponentials instead of 2 n_r integrated columns. It is the approximate Jacobian with which
 :mod:`gearmj.lumped.symmetry` solves the boundary condition of the kernel's own (RK4) map.
@@ -25,6 +26,7 @@ few dozen small exponentials instead of 2 n_r integrated columns. It is the appr
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -39,7 +41,7 @@ from gearmj.system.matrices import constant_matrices, spur_node_loads
 #: kernel's orbit and one GMRES iteration reaches KRYLOV_TOLERANCE at every speed from 500 to 6000 rpm)
 MAGNUS_STEPS = 4
 #: largest h omega_max of a sixth-order piece (two fourth-order pieces of one table cell joined, see
-#: :func:`interval_map`): on the bench's four-planet set at 500 rpm (h omega = 1.19) the start is then 9.5e-5 from the
+#: :func:`gearmj.lumped.unequal_pieces.interval_map`, double precision): on the bench's four-planet set at 500 rpm (h omega = 1.19) the start is then 9.5e-5 from the
 #: kernel's orbit against 1.2e-4 from the fourth-order pieces; at h omega = 1.59 (tests' set at 512 steps) 1.3e-3
 #: against 7.5e-4
 SIXTH_ORDER_REACH = 1.25
@@ -51,33 +53,99 @@ def linear_law(system: TrainSystem) -> bool:
     return all(mesh.kind == "spur" and not mesh.nonlinear for mesh in system.meshes)
 
 
-def reduced_coefficients(system: TrainSystem, basis: Reduction, times: np.ndarray) -> np.ndarray:
-    """(len(times), m + 1, m + 1): the augmented [[A(t), b(t)], [0, 0]] of the module docstring, m = 2 n_r."""
+@dataclass(frozen=True)
+class Coefficients:
+    """The augmented coefficients of the module docstring at a set of times, by mesh: A(t) = ``base`` +
+    sum_m [0; k_m(t)] [rows_m, 0] + [0; c_m(t)] [0, rows_m] and b(t) = ``base``'s last column + sum_m f_m(t), with
+    k_m, c_m, f_m (``columns``) the m-th mesh's lifted law blended between its table nodes."""
+
+    base: np.ndarray      # (m + 1, m + 1): the constant springs, dampers and loads
+    rows: np.ndarray      # (M, r): the deflection row of every mesh in the relative coordinates
+    columns: np.ndarray   # (3, M, len(times), r): K, C, F columns of every mesh (signs as they enter A)
+
+    def assemble(self, columns: np.ndarray | None = None, base: np.ndarray | float = 1.0,
+                 scale: np.ndarray | None = None, dtype=np.float64) -> np.ndarray:
+        """(T, m + 1, m + 1) from ``columns`` (3, M, T, r) (default: the times') plus ``base`` times the constant
+        part (per matrix: the moments of :func:`_grouped_map` take it with their length), balanced by ``scale``
+        (D^-1 A D, D = diag(scale)) if given."""
+        columns = self.columns if columns is None else columns
+        r, count = self.rows.shape[1], columns.shape[2]
+        ones = np.ones(2 * r + 1)
+        scale = ones if scale is None else scale
+        out = np.empty((count, 2 * r + 1, 2 * r + 1), dtype=dtype)
+        np.multiply(np.broadcast_to(np.asarray(base, dtype=float), (count,))[:, None, None],
+                    self.base * (scale[None, :] / scale[:, None]), out=out)
+        inverse = 1.0 / scale[r:2 * r]
+        for part, at in ((columns[0], slice(0, r)), (columns[1], slice(r, 2 * r))):   # one product per block
+            block = part.transpose(1, 2, 0).reshape(count * r, -1) @ (self.rows * scale[at])
+            out[:, r:2 * r, at] += block.reshape(count, r, r) * inverse[:, None]
+        out[:, r:2 * r, -1] += columns[2].sum(axis=0) * (scale[-1] * inverse)
+        return out
+
+    def apply(self, states: np.ndarray) -> np.ndarray:
+        """(T, m): A(t_k) w_k of the homogeneous part for the states ``states`` (T, m) at the times."""
+        r = self.rows.shape[1]
+        out = states @ self.base[:-1, :-1].T
+        q, q_rate = states[:, :r] @ self.rows.T, states[:, r:] @ self.rows.T     # (T, M) the deflections
+        out[:, r:] += np.einsum("mtr,tm->tr", self.columns[0], q) + np.einsum("mtr,tm->tr", self.columns[1], q_rate)
+        return out
+
+
+def coefficient_columns(system: TrainSystem, basis: Reduction, times: np.ndarray) -> Coefficients:
+    """The augmented coefficients at ``times`` (module docstring), by mesh."""
     e, inverse_mass = basis.expansion, 1.0 / system.mass
     weighted = basis.projection * inverse_mass          # G M^-1
     r = e.shape[1]
     stiffness, damping = constant_matrices(system)
     times = np.asarray(times, dtype=float)
-    out = np.zeros((len(times), 2 * r + 1, 2 * r + 1))
-    out[:, :r, r:2 * r] = np.eye(r)
-    out[:, r:2 * r, :r] = -weighted @ stiffness @ e
-    out[:, r:2 * r, r:2 * r] = -weighted @ damping @ e
-    out[:, r:2 * r, -1] = weighted @ system.lumped_loads
-    columns = np.zeros((3, len(system.meshes), len(times), r))     # K, C, F columns of every mesh at the times
+    base = np.zeros((2 * r + 1, 2 * r + 1))
+    base[:r, r:2 * r] = np.eye(r)
+    base[r:2 * r, :r] = -weighted @ stiffness @ e
+    base[r:2 * r, r:2 * r] = -weighted @ damping @ e
+    base[r:2 * r, -1] = weighted @ system.lumped_loads
+    columns = np.empty((3, len(system.meshes), len(times), r))     # K, C, F columns of every mesh at the times
     rows = np.zeros((len(system.meshes), r))
     for m, mesh in enumerate(system.meshes):
-        indices = list(mesh.indices)
-        *nodes, g = spur_node_loads(mesh)
-        rows[m] = e[indices].T @ (mesh.selection.T @ g)            # delta in the relative coordinates
-        lifted = np.stack(nodes) @ (weighted[:, indices] @ mesh.selection.T).T   # (3, P, r) at the table nodes
+        rows[m], lifted, rate_part = _lifted_law(mesh, basis, weighted)
         x = (mesh.roll_speed * times + mesh.roll_offset) / mesh.table_pitch * mesh.nodes
         j0 = np.floor(x).astype(np.int64) % mesh.nodes
         w = (x - np.floor(x))[None, :, None]
+        lifted = lifted.copy()
+        lifted[2] += mesh.roll_speed * rate_part
         columns[:, m] = (1.0 - w) * lifted[:, j0] + w * lifted[:, (j0 + 1) % mesh.nodes]
-    out[:, r:2 * r, :r] -= columns[0].transpose(1, 2, 0) @ rows
-    out[:, r:2 * r, r:2 * r] -= columns[1].transpose(1, 2, 0) @ rows
-    out[:, r:2 * r, -1] += columns[2].sum(axis=0)
-    return out
+    return Coefficients(base, rows, columns)
+
+
+#: the lifted laws of the last meshes seen (:func:`_lifted_law`): a speed sweep's systems share their meshes' tables
+_LIFTED: dict = {}
+
+
+def _lifted_law(mesh, basis: Reduction, weighted: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(row, lifted, rate part) of a spur mesh in the relative coordinates: its deflection row (r,), its K, C, F
+    columns at the table nodes (3, P, r) as they enter A (signs included) with F at zero roll speed, and F's part
+    per unit roll speed (P, r) (the error slope's damping term). None of it depends on speed: kept for the meshes
+    of the same tables, selection and reduction (a speed sweep computes it once)."""
+    key = (id(mesh.tables), id(mesh.selection), id(basis))
+    held = _LIFTED.get(key)
+    if (held is not None and held[0] is mesh.tables and held[1] is mesh.selection and held[2] is basis
+            and np.array_equal(held[3], weighted) and held[4] == (mesh.indices, mesh.pinion_radius, mesh.gear_radius)):
+        return held[5]
+    indices = list(mesh.indices)
+    stiffness, damping, force, g = spur_node_loads(mesh)
+    rate_force = spur_node_loads(dataclasses.replace(mesh, roll_speed=mesh.roll_speed + 1.0))[2] - force
+    lift = (weighted[:, indices] @ mesh.selection.T).T                 # (6, r)
+    lifted = np.stack([-stiffness, -damping, force - mesh.roll_speed * rate_force]) @ lift
+    value = (basis.expansion[indices].T @ (mesh.selection.T @ g), lifted, rate_force @ lift)
+    if len(_LIFTED) > 64:
+        _LIFTED.clear()
+    _LIFTED[key] = (mesh.tables, mesh.selection, basis, weighted.copy(),
+                    (mesh.indices, mesh.pinion_radius, mesh.gear_radius), value)
+    return value
+
+
+def reduced_coefficients(system: TrainSystem, basis: Reduction, times: np.ndarray) -> np.ndarray:
+    """(len(times), m + 1, m + 1): the augmented [[A(t), b(t)], [0, 0]] of the module docstring, m = 2 n_r."""
+    return coefficient_columns(system, basis, times).assemble()
 
 
 def magnus_pieces(system: TrainSystem, length: float, step: float) -> tuple[int, int]:
@@ -90,60 +158,45 @@ def magnus_pieces(system: TrainSystem, length: float, step: float) -> tuple[int,
 
 @dataclass(frozen=True)
 class MagnusMap:
-    """The map of the interval, w(end) = ``jacobian`` w(start) + ``particular``, and its pieces (balanced, single
-    precision: w_bal = w / scale) to carry a homogeneous state along the interval."""
+    """The map of the interval, w(end) = ``jacobian`` w(start) + ``particular``, and the maps of its equal pieces
+    (balanced, single precision: w_bal = w / scale) to carry a homogeneous state along the interval."""
 
-    jacobian: np.ndarray     # (m, m)
-    particular: np.ndarray   # (m,)
-    pieces: np.ndarray       # (k, m + 1, m + 1) exp(Omega) of every piece, balanced
-    rates: np.ndarray        # (k + 1, m + 1, m + 1) the augmented A at the piece ends, balanced
-    scale: np.ndarray        # (m + 1,)
-    length: float            # s
+    jacobian: np.ndarray          # (m, m)
+    particular: np.ndarray        # (m,)
+    pieces: np.ndarray            # (k, m + 1, m + 1) the map of every equal piece, balanced
+    coefficients: Coefficients    # at the k + 1 piece ends
+    scale: np.ndarray             # (m + 1,)
+    length: float                 # s
 
     def homogeneous(self, start: np.ndarray, per_piece: int) -> np.ndarray:
         """(k per_piece + 1, m): the homogeneous state from ``start`` at ``per_piece`` equal sub-steps of every
         piece: the piece maps at the ends, cubic Hermite interpolation with w' = A w in between (error about
         (h omega)^4 / 384 of the fastest content)."""
         m = len(start)
-        y = np.zeros((len(self.rates), m + 1), dtype=self.pieces.dtype)
+        y = np.zeros((len(self.pieces) + 1, m + 1), dtype=self.pieces.dtype)
         y[0, :m] = start / self.scale[:m]
         for k, piece in enumerate(self.pieces):
             y[k + 1] = piece @ y[k]
-        ends = y.astype(float)
-        slopes = np.einsum("kij,kj->ki", self.rates.astype(float), ends)   # dw/dt per unit time
+        ends = y[:, :m] * self.scale[:m]
+        slopes = self.coefficients.apply(ends)                               # dw/dt per unit time
         h = self.length / len(self.pieces)
         s = np.arange(per_piece)[:, None] / per_piece
         basis = (2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2)
         inner = (basis[0] * ends[:-1, None] + (h * basis[1]) * slopes[:-1, None] + basis[2] * ends[1:, None]
-                 + (h * basis[3]) * slopes[1:, None]).reshape(-1, m + 1)
-        return np.vstack([inner, ends[-1:]])[:, :m] * self.scale[:m]
-
-
-def interval_map(system: TrainSystem, basis: Reduction, length: float, step: float, precision=np.float32
-                 ) -> MagnusMap:
-    """The map of w over [0, ``length``] for the caller's RK4 ``step``: fourth-order pieces of
-    :func:`magnus_pieces`, or where they pair up inside the table cells and a pair spans h omega_max <=
-    :data:`SIXTH_ORDER_REACH` (low speeds: a cell spans many steps), sixth-order pieces on the pairs -- half the
-    exponentials at the same accuracy. omega_max is the spectral radius of A(0). ``precision``: the floating type of
-    the exponentials and products (:func:`_map`)."""
-    pieces, cells = magnus_pieces(system, length, step)
-    h = length / pieces
-    ends = reduced_coefficients(system, basis, h * np.arange(pieces + 1))
-    if (pieces // cells) % 2 == 0:
-        rate = np.abs(np.linalg.eigvals(ends[0, :-1, :-1])).max()
-        if 2 * h * rate <= SIXTH_ORDER_REACH:
-            return _map(ends[::2], length, 6, precision)
-    return _map(ends, length, 4, precision)
+                 + (h * basis[3]) * slopes[1:, None]).reshape(-1, m)
+        return np.vstack([inner, ends[-1:]])
 
 
 def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int, order: int = 4
                ) -> MagnusMap:
     """The map of w over [start, start + ``length``] in the relative coordinates by ``pieces`` equal Magnus steps
     of fourth or sixth ``order`` (module docstring)."""
-    return _map(reduced_coefficients(system, basis, start + length / pieces * np.arange(pieces + 1)), length, order)
+    coefficients = coefficient_columns(system, basis, start + length / pieces * np.arange(pieces + 1))
+    return _map(coefficients.assemble(), coefficients, length, order)
 
 
-def _map(ends: np.ndarray, length: float, order: int, precision=np.float32) -> MagnusMap:
+def _map(ends: np.ndarray, coefficients: Coefficients, length: float, order: int, precision=np.float32
+         ) -> MagnusMap:
     """The map from the augmented coefficients ``ends`` (overwritten) at the ends of equal pieces over ``length`` s,
     taken linear in between (exact inside a table cell): with a_1 = h (A_0 + A_1) / 2 and a_2 = h (A_1 - A_0),
 
@@ -184,7 +237,9 @@ def _map(ends: np.ndarray, length: float, order: int, precision=np.float32) -> M
         omega += mean
     steps = _exponentials(omega)
     total = _product(steps).astype(float) * scale[:, None] / scale[None, :]
-    return MagnusMap(total[:-1, :-1], total[:-1, -1], steps, ends, scale, length)
+    if order == 6:  # the carry steps the pieces: the coefficients at their ends
+        coefficients = Coefficients(coefficients.base, coefficients.rows, coefficients.columns[:, :, ::2])
+    return MagnusMap(total[:-1, :-1], total[:-1, -1], steps, coefficients, scale, length)
 
 
 def _commutator(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -42,7 +42,8 @@ import scipy.linalg
 from gearmj.blas import single_blas_thread
 from gearmj.lumped.integrate import Trajectory
 from gearmj.lumped.kernel import kernel_system, propagate
-from gearmj.lumped.magnus import MagnusMap, interval_map, linear_law
+from gearmj.lumped.magnus import MagnusMap, linear_law
+from gearmj.lumped.unequal_pieces import interval_map
 from gearmj.lumped.orbit import block_diag, state_basis
 from gearmj.lumped.shooting import SteadyState
 from gearmj.planetary.lumped import CENTRAL
