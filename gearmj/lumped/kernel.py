@@ -25,7 +25,7 @@ import numpy as np
 from gearmj.errors import ModelError
 from gearmj.lumped.integrate import _axpy, store
 from gearmj.system import TrainSystem
-from gearmj.system.compiled import PackedMeshes, apply_meshes, pack_meshes
+from gearmj.system.compiled import MAX_ENTRIES, PackedMeshes, apply_meshes, pack_meshes
 from gearmj.system.matrices import constant_matrices
 
 
@@ -60,7 +60,38 @@ def kernel_system(system: TrainSystem, phase: str = "nominal", torques: np.ndarr
     stiffness, damping = constant_matrices(system)
     torques = system.lumped_loads if torques is None else torques
     return KernelSystem(system, 1.0 / system.mass, _csr(stiffness), _csr(damping), np.asarray(torques, dtype=float),
-                        pack_meshes(system, phase=phase), rigid_hold(system, basis))
+                        _packed(system, phase), rigid_hold(system, basis))
+
+
+#: the last packing of linear spur meshes (:func:`_packed`): (the fields it read, the packing)
+_LAST_PACKING: list = []
+
+
+def same_array(a: np.ndarray, b: np.ndarray) -> bool:
+    """``a`` and ``b`` are the same array or equal in shape and every entry."""
+    return a is b or (a.shape == b.shape and np.array_equal(a, b))
+
+
+def _packed(system: TrainSystem, phase: str) -> PackedMeshes:
+    """:func:`gearmj.system.compiled.pack_meshes` of ``system``, or, when its meshes are linear spur meshes that
+    differ from the last packed ones only in roll speed (the systems of a speed sweep: equal tables and selections),
+    the last packing with the roll speeds replaced (the only speed the packing holds; tables and slot rows are
+    shared)."""
+    if phase != "nominal" or not system.meshes or not all(mesh.kind == "spur" and not mesh.nonlinear
+                                                          for mesh in system.meshes):
+        return pack_meshes(system, phase=phase)
+    fields = [(mesh.tables, mesh.selection, mesh.indices, mesh.pinion_radius, mesh.gear_radius, mesh.table_pitch,
+               mesh.roll_offset, mesh.pinion_hinge) for mesh in system.meshes]
+    if _LAST_PACKING and len(_LAST_PACKING[0]) == len(fields) and all(
+            same_array(a[0], b[0]) and same_array(a[1], b[1]) and a[2:] == b[2:]
+            for a, b in zip(_LAST_PACKING[0], fields)):
+        last = _LAST_PACKING[1]
+        floats = last.floats.copy()
+        floats[:, MAX_ENTRIES + 3] = [mesh.roll_speed for mesh in system.meshes]
+        return PackedMeshes(last.ints, floats, last.tables, np.zeros_like(last.work), last.holds)
+    packing = pack_meshes(system, phase=phase)
+    _LAST_PACKING[:] = [fields, packing]
+    return packing
 
 
 def rigid_hold(system: TrainSystem, basis=None) -> tuple[np.ndarray, np.ndarray]:

@@ -116,20 +116,23 @@ def coefficient_columns(system: TrainSystem, basis: Reduction, times: np.ndarray
     return Coefficients(base, rows, columns)
 
 
-#: the lifted laws of the last meshes seen (:func:`_lifted_law`): a speed sweep's systems share their meshes' tables
+#: the lifted law of every mesh last seen, by mesh name and reduction (:func:`_lifted_law`)
 _LIFTED: dict = {}
 
 
 def _lifted_law(mesh, basis: Reduction, weighted: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(row, lifted, rate part) of a spur mesh in the relative coordinates: its deflection row (r,), its K, C, F
     columns at the table nodes (3, P, r) as they enter A (signs included) with F at zero roll speed, and F's part
-    per unit roll speed (P, r) (the error slope's damping term). None of it depends on speed: kept for the meshes
-    of the same tables, selection and reduction (a speed sweep computes it once)."""
-    key = (id(mesh.tables), id(mesh.selection), id(basis))
+    per unit roll speed (P, r) (the error slope's damping term). None of it depends on speed: kept for a mesh of
+    equal tables, selection and mass-weighted reduction (a speed sweep computes it once)."""
+    from gearmj.lumped.kernel import same_array
+
+    key = (mesh.name, id(basis))
+    fields = (mesh.tables, mesh.selection, weighted, (mesh.indices, mesh.pinion_radius, mesh.gear_radius))
     held = _LIFTED.get(key)
-    if (held is not None and held[0] is mesh.tables and held[1] is mesh.selection and held[2] is basis
-            and np.array_equal(held[3], weighted) and held[4] == (mesh.indices, mesh.pinion_radius, mesh.gear_radius)):
-        return held[5]
+    if held is not None and held[0] is basis and all(same_array(a, b) for a, b in zip(held[1][:3], fields[:3])) \
+            and held[1][3] == fields[3]:
+        return held[2]
     indices = list(mesh.indices)
     stiffness, damping, force, g = spur_node_loads(mesh)
     rate_force = spur_node_loads(dataclasses.replace(mesh, roll_speed=mesh.roll_speed + 1.0))[2] - force
@@ -138,8 +141,7 @@ def _lifted_law(mesh, basis: Reduction, weighted: np.ndarray) -> tuple[np.ndarra
     value = (basis.expansion[indices].T @ (mesh.selection.T @ g), lifted, rate_force @ lift)
     if len(_LIFTED) > 64:
         _LIFTED.clear()
-    _LIFTED[key] = (mesh.tables, mesh.selection, basis, weighted.copy(),
-                    (mesh.indices, mesh.pinion_radius, mesh.gear_radius), value)
+    _LIFTED[key] = (basis, fields, value)
     return value
 
 

@@ -43,11 +43,13 @@ def interval_map(system: TrainSystem, basis: Reduction, length: float, step: flo
     pieces, cells = magnus_pieces(system, length, step)
     h = length / pieces
     coefficients = coefficient_columns(system, basis, h * np.arange(pieces + 1))
-    rate = np.abs(np.linalg.eigvals(coefficients.assemble(coefficients.columns[:, :, :1])[0, :-1, :-1])).max()
+    start = coefficients.assemble(coefficients.columns[:, :, :1])[0, :-1, :-1]
     if precision == np.float32:  # pieces joined where the coefficients barely change
+        r = start.shape[0] // 2  # omega_max from the undamped stiffness block (light damping: within ~1 %)
+        rate = math.sqrt(np.abs(np.linalg.eigvals(start[r:, :r])).max())
         return grouped_map(coefficients, length, _longest(MERGE_REACH / (h * rate)), precision)
     ends = coefficients.assemble()
-    if (pieces // cells) % 2 == 0 and 2 * h * rate <= SIXTH_ORDER_REACH:
+    if (pieces // cells) % 2 == 0 and 2 * h * np.abs(np.linalg.eigvals(start)).max() <= SIXTH_ORDER_REACH:
         return _map(ends[::2], coefficients, length, 6, precision)
     return _map(ends, coefficients, length, 4, precision)
 
