@@ -69,6 +69,22 @@ def piece_groups(change: np.ndarray, longest: int) -> list[tuple[int, int]]:
     return groups
 
 
+def _aligned_sums(values: np.ndarray, starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """(G, ...): the sums of ``values`` (k, ...) over the groups of :func:`piece_groups` (aligned: a group of 2^l
+    pieces starts at a multiple of 2^l), from the pairwise sums level by level."""
+    levels = [values]
+    while len(levels) <= math.log2(counts.max()):
+        last = levels[-1]
+        if len(last) % 2:
+            last = np.concatenate([last, np.zeros_like(last[:1])])
+        levels.append(last[0::2] + last[1::2])
+    out = np.empty((len(starts),) + values.shape[1:])
+    for level, part in enumerate(levels):
+        chosen = np.flatnonzero(counts == 2 ** level)
+        out[chosen] = part[starts[chosen] >> level]
+    return out
+
+
 def grouped_map(coefficients: Coefficients, length: float, longest: int, precision=np.float32) -> MagnusMap:
     """The fourth-order map on unequal pieces: the equal pieces of ``coefficients`` joined by :func:`piece_groups`,
     each group's Omega = a_1 + [a_2, a_1] / 12 from the exact moments of the coefficients, piecewise linear over the
@@ -86,19 +102,18 @@ def grouped_map(coefficients: Coefficients, length: float, longest: int, precisi
     groups = piece_groups((change / np.where(top > 0, top, 1.0)).max(axis=0), longest)
     starts = np.array([first for first, _ in groups])
     counts = np.array([count for _, count in groups])
-    group_of = np.repeat(np.arange(len(groups)), counts)
-    share = 1.0 / counts[group_of]
-    offsets = (np.arange(k) - starts[group_of] + 0.5 - 0.5 * counts[group_of]) * h   # from the group's midpoint
-    # the moments as weights on the columns at the piece ends: a_1 / count (the trapezoid on every piece) and a_2
-    # (6 / count) sum (t_j - t_mid) (A_j + A_j+1) + h (A_end - A_start) / count
-    weights = np.zeros((2, len(groups), k + 1))
-    for end in (0, 1):
-        np.add.at(weights[0], (group_of, np.arange(k) + end), 0.5 * h * share)
-        np.add.at(weights[1], (group_of, np.arange(k) + end), 6.0 * offsets * share)
-    np.add.at(weights[1], (np.arange(len(groups)), starts), -h / counts)
-    np.add.at(weights[1], (np.arange(len(groups)), starts + counts), h / counts)
-    flat = columns.transpose(2, 0, 1, 3).reshape(k + 1, -1)
-    moments = (weights.reshape(-1, k + 1) @ flat).reshape((2, len(groups)) + columns.shape[:2] + columns.shape[3:])
+    ends = np.append(starts, k)
+    flat = columns.transpose(2, 0, 1, 3).reshape(k + 1, -1)      # (k + 1, 3 M r)
+    sums = flat[:-1] + flat[1:]                                   # A_j + A_j+1 per piece (columns)
+    plain = _aligned_sums(sums, starts, counts)                   # per group
+    weighted = _aligned_sums(sums * (np.arange(k) + 0.5)[:, None], starts, counts)
+    middle = (starts + 0.5 * counts)[:, None]                     # the group's midpoint in pieces
+    # a_1 / count: the trapezoid on every piece; a_2: (6 / count) sum (t_j - t_mid) (A_j + A_j+1) + h (A_end -
+    # A_start) / count, t_j the piece midpoints
+    mean = plain * (0.5 * h / counts[:, None])
+    slope = (6.0 * h * (weighted - middle * plain) + h * (flat[ends[1:]] - flat[starts])) / counts[:, None]
+    shape = (len(groups),) + columns.shape[:2] + columns.shape[3:]
+    moments = np.stack([mean.reshape(shape), slope.reshape(shape)])
     scale = _balance(coefficients.assemble(columns[:, :, :1])[0])
     first = coefficients.assemble(moments[0].transpose(1, 2, 0, 3), h, scale, precision)      # a_1 / count
     r = coefficients.rows.shape[1]
