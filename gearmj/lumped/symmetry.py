@@ -139,8 +139,7 @@ def cyclic_orbit(system: TrainSystem, steps: int, symmetry: CyclicSymmetry | Non
     if preconditioned and magnus_applies(system, basis):
         # in phase and N = 1 the map's multipliers replace the exact columns' of the whole period: double precision
         magnus = interval_map(system, basis, problem.steps * h, h, np.float64 if symmetry.step == 0 else np.float32)
-        shot = _preconditioned_orbit(kernel, problem, magnus, np.eye(len(turn_r)) if fixed is None else fixed,
-                                     expand)
+        shot = _preconditioned_orbit(kernel, problem, magnus, fixed, expand)
     shot = shot or _exact_orbit(kernel, problem)
     if symmetry.step == 0 and count > 1:  # the Magnus map over T is that of the whole set: complete multipliers
         states = shot.states
@@ -186,14 +185,15 @@ def _run(kernel, problem: _Boundary, unknowns: np.ndarray, forced: float) -> np.
                      0.0, 1)[:, 0]
 
 
-def _preconditioned_orbit(kernel, problem: _Boundary, magnus: MagnusMap, restrict: np.ndarray, expand: np.ndarray
-                          ) -> _Shot | None:
+def _preconditioned_orbit(kernel, problem: _Boundary, magnus: MagnusMap, restrict: np.ndarray | None,
+                          expand: np.ndarray) -> _Shot | None:
     """The orbit from the Magnus map (module docstring): one forced kernel run from the Magnus start a_0, then the
     chord correction (target - Phi_M)^-1 r_0 carried along the interval by the Magnus pieces when it is below
     :data:`CORRECTION_LIMIT` of |a|, else GMRES on kernel runs; None when GMRES stalls."""
-    jacobian = restrict.T @ magnus.jacobian @ restrict
+    whole = restrict is None   # the unknowns are the whole reduced state (else its subspace ``restrict``)
+    jacobian = magnus.jacobian if whole else restrict.T @ magnus.jacobian @ restrict
     factors = scipy.linalg.lu_factor(problem.target - jacobian)
-    unknowns = scipy.linalg.lu_solve(factors, restrict.T @ magnus.particular)
+    unknowns = scipy.linalg.lu_solve(factors, magnus.particular if whole else restrict.T @ magnus.particular)
     states = _run(kernel, problem, unknowns, 1.0)
     residual = problem.left @ states[-1] - problem.target @ unknowns
     if not np.all(np.isfinite(residual)):
@@ -202,7 +202,8 @@ def _preconditioned_orbit(kernel, problem: _Boundary, magnus: MagnusMap, restric
     per_piece, rest = divmod(problem.steps, len(magnus.pieces))
     if not rest and np.linalg.norm(correction) <= CORRECTION_LIMIT * np.linalg.norm(unknowns):
         # kept in the shooting subspace (in phase: Fix(S), which the single-precision pieces leave by ~1e-7)
-        carried = magnus.homogeneous(restrict @ correction, per_piece) @ restrict @ restrict.T
+        carried = (magnus.homogeneous(correction, per_piece) if whole else
+                   magnus.homogeneous(restrict @ correction, per_piece) @ restrict @ restrict.T)
         return _Shot(states + carried @ expand.T, jacobian)
     return _krylov_orbit(kernel, problem, factors, unknowns, states, residual, jacobian)
 
