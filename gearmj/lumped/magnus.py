@@ -110,9 +110,10 @@ def coefficient_columns(system: TrainSystem, basis: Reduction, times: np.ndarray
         x = (mesh.roll_speed * times + mesh.roll_offset) / mesh.table_pitch * mesh.nodes
         j0 = np.floor(x).astype(np.int64) % mesh.nodes
         w = (x - np.floor(x))[None, :, None]
-        lifted = lifted.copy()
-        lifted[2] += mesh.roll_speed * rate_part
-        columns[:, m] = (1.0 - w) * lifted[:, j0] + w * lifted[:, (j0 + 1) % mesh.nodes]
+        j1 = (j0 + 1) % mesh.nodes
+        columns[:2, m] = (1.0 - w) * lifted[:2, j0] + w * lifted[:2, j1]
+        force = lifted[2] + mesh.roll_speed * rate_part
+        columns[2, m] = (1.0 - w[0]) * force[j0] + w[0] * force[j1]
     return Coefficients(base, rows, columns)
 
 
