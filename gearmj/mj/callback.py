@@ -7,7 +7,7 @@ For each mesh of an attached :class:`~gearmj.system.TrainSystem` the callback ga
 from the pinion hinge (actual: s = r_bp phi_p + s_0), evaluates the law and adds the loads to ``qfrc_passive``.
 
 Two implementations: the compiled path, a numba ``cfunc`` that finds the ``mjData`` in a process-wide registry
-and calls :func:`gearmj.system.compiled.packed_mesh_loads` -- the body of the function the lumped RK4 steps
+and inlines :func:`gearmj.system.compiled.inlined_mesh_loads` -- the body of the function the lumped RK4 steps
 with -- on the data's arrays through their addresses; and the Python reference :class:`PythonMeshForce`
 (:func:`gearmj.system.compiled.reference_loads`). The callback is process-global; every entry is keyed by the
 ``mjData*`` address, so the callback does nothing for a model that was not attached (the guard). A system with
@@ -33,7 +33,7 @@ from gearmj.mj.builder import CLOCK_JOINT
 from gearmj.mj.frames import FrameMap, fold_frames, frame_map, mapped_meshes
 from gearmj.system import TrainSystem
 from gearmj.system.compiled import ACTUAL, FLOAT_BLOCK, INT_BLOCK, PHASES, f64_at, i64_at, pack_meshes
-from gearmj.system.compiled import packed_mesh_loads, reference_loads
+from gearmj.system.compiled import inlined_mesh_loads, reference_loads
 
 # registry row: mjData*, qpos*, qvel*, qfrc_passive*, nq, nv, meshes, int block*, float block*, work*, clock address,
 # and for a system with planetary sets (gearmj.mj.frames; n = 0 otherwise): n, addresses*, speeds*, mapped*, E,
@@ -75,7 +75,7 @@ def _dispatch(registry_addr: int, data_addr: int) -> None:
             ints, floats = carray(i64_at(r[7]), (r[6], INT_BLOCK)), carray(f64_at(r[8]), (r[6], FLOAT_BLOCK))
             work = carray(f64_at(r[9]), (4, 12))
             if r[11] == 0:
-                packed_mesh_loads(qpos, qvel, qpos[r[10]], 1.0, qfrc, ints, floats, work)  # apply_meshes' body
+                inlined_mesh_loads(qpos, qvel, qpos[r[10]], 1.0, qfrc, ints, floats, work)  # apply_meshes' body
             else:
                 n, count = r[11], r[15]
                 mapped_meshes(qpos, qvel, qfrc, qpos[r[10]], carray(i64_at(r[12]), (n,)), carray(f64_at(r[13]), (n,)),

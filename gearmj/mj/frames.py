@@ -36,7 +36,7 @@ import numpy as np
 
 from gearmj.model.planetary_schema import MEMBERS
 from gearmj.system import TrainSystem, reduction
-from gearmj.system.compiled import SPUR, PackedMeshes, packed_mesh_loads, slot_rows, write_slot_rows
+from gearmj.system.compiled import SPUR, PackedMeshes, inlined_mesh_loads, slot_rows, write_slot_rows
 from gearmj.system.planetary import SystemPlanetary, member_sense
 
 
@@ -147,11 +147,12 @@ def _hold(system: TrainSystem) -> np.ndarray:
     return np.array([rigid, weighted / (rigid @ weighted), rigid @ stiffness, rigid @ damping])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, sources, terms, hold, ints, floats,
                   work, state) -> None:
     """The mesh loads of a system with planetary sets into ``qfrc`` (module docstring); ``state`` (4, max(n, E))
-    scratch: q, q', Q and the entries' coefficients at ``clock``."""
+    scratch: q, q', Q and the entries' coefficients at ``clock``. Inlined into the callback, as the mesh loads
+    (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 15 array arguments."""
     n = addresses.shape[0]
     z, rate, loads, coefficients = state[0], state[1], state[2], state[3]
     for i in range(n):
@@ -173,7 +174,7 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
         coefficients[e] = coefficient
         z[targets[e]] += coefficient * value
         rate[targets[e]] += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
-    packed_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
+    inlined_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
     if hold.shape[0]:
         along = 0.0
         for i in range(n):

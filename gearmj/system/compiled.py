@@ -253,7 +253,17 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
 @numba.njit(cache=True)
 def packed_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray,
                       ints: np.ndarray, floats: np.ndarray, work: np.ndarray) -> None:
-    """:func:`apply_meshes` on its arrays as given."""
+    """:func:`apply_meshes` on its arrays as given (a function of its own: the lumped kernels call it)."""
+    inlined_mesh_loads(q, q_rate, clock, forced, out, ints, floats, work)
+
+
+@numba.njit(cache=True, inline="always")
+def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray,
+                       ints: np.ndarray, floats: np.ndarray, work: np.ndarray) -> None:
+    """The body of :func:`packed_mesh_loads`, inlined into the MuJoCo callback: a call of a compiled function with
+    array arguments costs 18 or more ``NRT_incref``/``NRT_decref`` calls (null-checked, 13-20 ns per callback call
+    on a ``carray``); inlined into the caller that builds the ``carray``s, numba's reference-count pruning removes
+    them all."""
     local, local_rate, loads = work[0], work[1], work[2]
     base, tail = MAX_ENTRIES, TAIL
     for m in range(ints.shape[0]):
