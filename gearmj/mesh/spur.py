@@ -339,11 +339,18 @@ def blended_condensed(condensed: np.ndarray, base_pitch: float, roll: float, rol
     """(normal load, friction force, pinion and gear friction moments) of :func:`blended_mesh_loads` from the node
     sums of :func:`condensed_tables`, blended linearly in s between the two table positions around ``roll``."""
     j0, j1, w = periodic_cell(roll / base_pitch, condensed.shape[0])
-    out0, out1, out2, out3 = 0.0, 0.0, 0.0, 0.0
-    for grid, weight in ((j0, 1.0 - w), (j1, w)):
-        row = condensed[grid]
-        out0 += weight * (row[0] * delta + row[1] * delta_rate - forced * (row[2] + roll_rate * row[3]))
-        out1 += weight * (row[4] * delta + row[5] * delta_rate - forced * (row[6] + roll_rate * row[7]))
-        out2 += weight * (row[8] * delta + row[9] * delta_rate - forced * (row[10] + roll_rate * row[11]))
-        out3 += weight * (row[12] * delta + row[13] * delta_rate - forced * (row[14] + roll_rate * row[15]))
-    return out0, out1, out2, out3
+    a0, a1, a2, a3 = condensed_loads(condensed[j0], roll_rate, delta, delta_rate, forced)
+    b0, b1, b2, b3 = condensed_loads(condensed[j1], roll_rate, delta, delta_rate, forced)
+    v = 1.0 - w
+    return v * a0 + w * b0, v * a1 + w * b1, v * a2 + w * b2, v * a3 + w * b3
+
+
+@njit(cache=True, inline="always")
+def condensed_loads(row: np.ndarray, roll_rate: float, delta: float, delta_rate: float,
+                    forced: float) -> tuple[float, float, float, float]:
+    """(normal load, friction force, pinion and gear friction moments) from one row of 16 node sums
+    (:func:`condensed_tables`): A delta + B delta' - forced (E + ds/dt D) for each."""
+    return (row[0] * delta + row[1] * delta_rate - forced * (row[2] + roll_rate * row[3]),
+            row[4] * delta + row[5] * delta_rate - forced * (row[6] + roll_rate * row[7]),
+            row[8] * delta + row[9] * delta_rate - forced * (row[10] + roll_rate * row[11]),
+            row[12] * delta + row[13] * delta_rate - forced * (row[14] + roll_rate * row[15]))

@@ -31,6 +31,7 @@ from numba.core.extending import intrinsic
 
 from gearmj.mj.builder import CLOCK_JOINT
 from gearmj.mj.frames import FrameMap, fold_frames, frame_map, mapped_meshes
+from gearmj.mj.grid import attach_grids
 from gearmj.system import TrainSystem
 from gearmj.system.compiled import ACTUAL, FLOAT_BLOCK, INT_BLOCK, PHASES, f64_at, i64_at, pack_meshes
 from gearmj.system.compiled import inlined_mesh_loads, reference_loads
@@ -163,15 +164,16 @@ class _Registry:
         else:
             mujoco.set_mjcb_passive(None)
 
-    def add_compiled(self, data: mujoco.MjData, packed, clock: int, mapped=None) -> int:
+    def add_compiled(self, data: mujoco.MjData, packed, clock: int, mapped=None, grids=()) -> int:
         """Register ``data`` with its packed meshes; ``mapped``: (addresses, speeds, FrameMap) of a system with
-        planetary sets (its meshes then packed on the system's coordinates)."""
+        planetary sets (its meshes then packed on the system's coordinates); ``grids``: arrays the blocks point to
+        (:func:`gearmj.mj.grid.attach_grids`)."""
         free = np.flatnonzero(self.rows[:, 0] == 0)
         if not len(free):
             raise RuntimeError(f"more than {_CAPACITY} MuJoCo gear models attached at once")
         row = int(free[0])
         extra = [0] * (_ROW - 11)
-        keep = [packed]
+        keep = [packed, *grids]
         if mapped is not None:
             addresses, speeds, frames = mapped
             scratch = np.zeros((4, max(len(addresses), len(frames.targets))))
@@ -236,10 +238,11 @@ def attach(model: mujoco.MjModel, data: mujoco.MjData, system: TrainSystem, phas
     if compiled and frames is not None:  # the meshes read the system's coordinates gathered from the joints
         packed = pack_meshes(system, None, phase)
         turned = fold_frames(packed, system, frames) if PHASES[phase] != ACTUAL else None  # the constant part folded
-        row = REGISTRY.add_compiled(data, packed, clock, (addresses, system.speeds, turned or frames))
+        row = REGISTRY.add_compiled(data, packed, clock, (addresses, system.speeds, turned or frames),
+                                    attach_grids(packed, model.opt.timestep / 2))
     elif compiled:
         packed = pack_meshes(system, addresses, phase)
-        row = REGISTRY.add_compiled(data, packed, clock)
+        row = REGISTRY.add_compiled(data, packed, clock, grids=attach_grids(packed, model.opt.timestep / 2))
         holds = {m.name: hold for m, hold in zip(system.meshes, packed.holds) if hold is not None}
     else:
         handler = PythonMeshForce(system, addresses, clock, PHASES[phase])

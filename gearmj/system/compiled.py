@@ -25,7 +25,8 @@ from gearmj.mesh.contact import LINEAR, blended_contact_loads
 from gearmj.mesh.helical_contact import SLICE_ROW, blended_slice_loads
 from gearmj.mesh.helical import (add_blended_error_loads, blended_helical_factor_loads, blended_helical_loads,
                                  blended_helical_stiffness_loads, stiffness_factors)
-from gearmj.mesh.spur import CONDENSED, blended_condensed, condensed_tables, mesh_loads, periodic_cell
+from gearmj.mesh.spur import (CONDENSED, blended_condensed, condensed_loads, condensed_tables, mesh_loads,
+                              periodic_cell)
 
 SPUR, HELICAL = 0, 1
 NOMINAL, ACTUAL = 0, 1
@@ -38,7 +39,7 @@ MAX_ENTRIES = 32
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
 #: of its stiffness factors (0: none) and their address. A linear spur mesh has one entry per distinct state slot, the
 #: selection entries on a slot summed (:func:`write_slot_rows`; its mesh rows unused)
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 18
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 21
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
 HELICAL_ERRORS = TAIL + 8
@@ -49,6 +50,13 @@ HELICAL_CONTACT = TAIL + 11
 #: :func:`composed_factors`): the number U of its distinct state slots (0: not composed), the address of the
 #: (P, 2, U, 2) composed factors and of the U slots
 COMPOSED = TAIL + 15
+#: a linear spur mesh with its law resampled on the half-step grid of an RK4 clock (:mod:`gearmj.mj.grid`): the grid's
+#: length L in half steps (0: none), the address of its first row of :data:`CONDENSED` coefficients and the row
+#: stride (floats); the grid's rate 2/h (1/s) at :data:`GRID_RATE` of the float block
+GRID = TAIL + 18
+#: a clock within this many half steps of a grid time reads the grid (the law moves by less than 1e-7 of its change
+#: over a half step); other clocks interpolate
+GRID_TOLERANCE = 1e-7
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
@@ -57,7 +65,8 @@ COMPOSED = TAIL + 15
 #: helical mesh with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
 CONTACT = LOADS + 4 * MAX_ENTRIES
-FLOAT_BLOCK = CONTACT + 2
+GRID_RATE = CONTACT + 2
+FLOAT_BLOCK = CONTACT + 3
 
 
 def spur_load_rows(r_bp: float, r_bg: float) -> np.ndarray:
@@ -266,6 +275,7 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
     them all."""
     local, local_rate, loads = work[0], work[1], work[2]
     base, tail = MAX_ENTRIES, TAIL
+    grid_rate, grid_length, step, index, on_grid = -1.0, 0, 0, 0, False  # the clock on a grid, found once per call
     for m in range(ints.shape[0]):
         count = ints[m, 1]
         r_bp, pitch = floats[m, base], floats[m, base + 2]
@@ -280,9 +290,21 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
                 a = floats[m, LOADS + 4 * k]
                 delta -= a * q[ints[m, 2 + k]]
                 delta_rate -= a * q_rate[ints[m, 2 + k]]
-            condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
-            normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
-                                                                     delta_rate, forced)
+            if ints[m, GRID] > 0 and floats[m, GRID_RATE] != grid_rate:
+                grid_rate, grid_length = floats[m, GRID_RATE], 0
+                x = clock * grid_rate
+                step = round(x)
+                on_grid = abs(x - step) <= GRID_TOLERANCE
+            if ints[m, GRID] > 0 and on_grid:  # the law at a grid time: one row, no blend
+                if ints[m, GRID] != grid_length:
+                    grid_length = ints[m, GRID]
+                    index = step % grid_length
+                row = carray(f64_at(ints[m, GRID + 1] + 8 * ints[m, GRID + 2] * index), (CONDENSED,))
+                normal, friction, moment_p, moment_g = condensed_loads(row, roll_rate, delta, delta_rate, forced)
+            else:
+                condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
+                normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
+                                                                         delta_rate, forced)
             for k in range(count):
                 at = LOADS + 4 * k
                 out[ints[m, 2 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
