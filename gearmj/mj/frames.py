@@ -84,6 +84,7 @@ def frame_map(system: TrainSystem) -> FrameMap | None:
     index = {c.name: i for i, c in enumerate(system.coordinates)}
     for record in system.planetary:
         entries += _set_entries(record, index, mapped)
+    entries.sort(key=lambda entry: entry[0])  # grouped by target (stable): the callback sums a target's entries once
     targets, sources = (np.array([e[k] for e in entries], dtype=np.int64) for k in (0, 1))
     terms = np.array([e[2:] for e in entries], dtype=float).reshape(-1, 4)
     return FrameMap(mapped, targets, sources, terms, _hold(system))
@@ -164,16 +165,25 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             z[i] = qpos[addresses[i]] - speeds[i] * clock
             rate[i] = qvel[addresses[i]] - speeds[i]
     last, cos, sin = math.nan, 1.0, 0.0
+    target, total, total_rate = -1, 0.0, 0.0
     for e in range(targets.shape[0]):
         w = terms[e, 3]
         if w != last:  # the entries of one set share the frame's rate: one cosine and sine per set
             last, cos, sin = w, math.cos(w * clock), math.sin(w * clock)
+        if targets[e] != target:  # a target's entries summed in registers (frame_map groups them)
+            if target >= 0:
+                z[target] += total
+                rate[target] += total_rate
+            target, total, total_rate = targets[e], 0.0, 0.0
         j = sources[e]
         value, value_rate = qpos[addresses[j]] - speeds[j] * clock, qvel[addresses[j]] - speeds[j]
         coefficient = terms[e, 0] + terms[e, 1] * cos + terms[e, 2] * sin
         coefficients[e] = coefficient
-        z[targets[e]] += coefficient * value
-        rate[targets[e]] += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
+        total += coefficient * value
+        total_rate += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
+    if target >= 0:
+        z[target] += total
+        rate[target] += total_rate
     inlined_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
     if hold.shape[0]:
         along = 0.0

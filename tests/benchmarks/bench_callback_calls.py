@@ -4,8 +4,8 @@ For each model (default: the NASA-ART spur and helical pairs, the three-stage tr
 
 1. ns per call of the callback's compiled dispatch (:func:`gearmj.mj.callback._dispatch`: registry look-up, the
    frame map of a planetary set, :func:`gearmj.system.compiled.apply_meshes`) in a compiled loop of
-   :data:`CALLS` calls with the clock advancing by a quarter RK4 step per call (warm caches: the floor of the
-   code), the shortest of :data:`REPEATS`; for a train without planetary sets also each mesh alone (its registry
+   :data:`CALLS` calls with the clock advancing by half an RK4 step per call (the stage times of RK4, on the grid of
+   :mod:`gearmj.mj.grid`; warm caches: the floor of the code), the shortest of :data:`REPEATS`; for a train without planetary sets also each mesh alone (its registry
    row pointed at that mesh's blocks).
 2. ``rollout`` with no callback (bare), with an empty ``cfunc`` installed, and with the compiled callback, as
    interleaved triples, median of :data:`PAIRS`: the ratios to bare and the extra us per step and ns per callback
@@ -76,7 +76,7 @@ def main(path: str) -> None:
     mujoco.mj_setState(m, data, bench.state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     handle = attach(m, data, system, compiled=True)
     registry, clock = int(REGISTRY.rows.ctypes.data), int(joint_addresses(m, [CLOCK_JOINT])[0])
-    dt = system.reference.period / bench.steps_per_cycle / 4
+    dt = m.opt.timestep / 2
     _calls(registry, data._address, 10, data.qpos, clock, dt)
     print(f"{Path(path).stem}: {len(system.meshes)} meshes; compiled dispatch {per_call(registry, data, clock, dt):.0f} "
           f"ns per call, warm caches (load {os.getloadavg()[0]:.2f})")
