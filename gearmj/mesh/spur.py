@@ -345,6 +345,25 @@ def blended_condensed(condensed: np.ndarray, base_pitch: float, roll: float, rol
     return v * a0 + w * b0, v * a1 + w * b1, v * a2 + w * b2, v * a3 + w * b3
 
 
+#: columns of a row of :func:`rate_condensed`: for each of the four loads A, B and E + ds/dt D
+RATE_CONDENSED = 12
+
+
+def rate_condensed(rows: np.ndarray, roll_rate: float) -> np.ndarray:
+    """(K, 12) rows of 16 node sums (:data:`CONDENSED`) at one roll rate ds/dt (m/s): per load A, B, E + ds/dt D."""
+    sums = rows.reshape(-1, 4, 4)
+    return np.ascontiguousarray(np.concatenate([sums[:, :, :2], sums[:, :, 2:3] + roll_rate * sums[:, :, 3:]],
+                                               axis=2).reshape(-1, RATE_CONDENSED))
+
+
+@njit(cache=True, inline="always")
+def rate_condensed_loads(row: np.ndarray, delta: float, delta_rate: float,
+                         forced: float) -> tuple[float, float, float, float]:
+    """The four loads of :func:`condensed_loads` from one row of :func:`rate_condensed` (its roll rate)."""
+    return (row[0] * delta + row[1] * delta_rate - forced * row[2], row[3] * delta + row[4] * delta_rate - forced * row[5],
+            row[6] * delta + row[7] * delta_rate - forced * row[8], row[9] * delta + row[10] * delta_rate - forced * row[11])
+
+
 @njit(cache=True, inline="always")
 def condensed_loads(row: np.ndarray, roll_rate: float, delta: float, delta_rate: float,
                     forced: float) -> tuple[float, float, float, float]:

@@ -22,7 +22,7 @@ import ctypes
 import numpy as np
 
 from gearmj.mesh.contact import LINEAR
-from gearmj.mesh.spur import CONDENSED
+from gearmj.mesh.spur import CONDENSED, RATE_CONDENSED, rate_condensed
 from gearmj.system.compiled import GRID, GRID_RATE, MAX_ENTRIES, NOMINAL, SPUR, TAIL, PackedMeshes
 
 #: the longest grid (rows of 16 coefficients per mesh: 1 MB); meshes with longer periods interpolate
@@ -63,13 +63,14 @@ def attach_grids(packed: PackedMeshes, half_step: float) -> list[np.ndarray]:
                 groups.setdefault(rows, []).append(m)
     grids = []
     for rows, members in groups.items():
-        grid = np.empty((rows, len(members), CONDENSED))
+        grid = np.empty((rows, len(members), RATE_CONDENSED))
         clock = np.arange(rows) * half_step
         for column, m in enumerate(members):
             pointer = ctypes.cast(int(ints[m, TAIL + 2]), ctypes.POINTER(ctypes.c_double))
             condensed = np.ctypeslib.as_array(pointer, shape=(int(ints[m, TAIL + 1]), CONDENSED))
-            grid[:, column] = grid_rows(condensed, *floats[m, MAX_ENTRIES + 2:MAX_ENTRIES + 5], clock)
-            ints[m, GRID:GRID + 3] = rows, grid.ctypes.data + 8 * CONDENSED * column, CONDENSED * len(members)
+            pitch, speed, offset = floats[m, MAX_ENTRIES + 2:MAX_ENTRIES + 5]
+            grid[:, column] = rate_condensed(grid_rows(condensed, pitch, speed, offset, clock), speed)
+            ints[m, GRID:GRID + 3] = rows, grid.ctypes.data + 8 * RATE_CONDENSED * column, RATE_CONDENSED * len(members)
             floats[m, GRID_RATE] = 1.0 / half_step
         grids.append(grid)
     return grids

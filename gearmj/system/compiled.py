@@ -25,8 +25,8 @@ from gearmj.mesh.contact import LINEAR, blended_contact_loads
 from gearmj.mesh.helical_contact import SLICE_ROW, blended_slice_loads
 from gearmj.mesh.helical import (add_blended_error_loads, blended_helical_factor_loads, blended_helical_loads,
                                  blended_helical_stiffness_loads, stiffness_factors)
-from gearmj.mesh.spur import (CONDENSED, blended_condensed, condensed_loads, condensed_tables, mesh_loads,
-                              periodic_cell)
+from gearmj.mesh.spur import (CONDENSED, RATE_CONDENSED, blended_condensed, condensed_tables, mesh_loads,
+                              periodic_cell, rate_condensed_loads)
 
 SPUR, HELICAL = 0, 1
 NOMINAL, ACTUAL = 0, 1
@@ -51,8 +51,9 @@ HELICAL_CONTACT = TAIL + 11
 #: (P, 2, U, 2) composed factors and of the U slots
 COMPOSED = TAIL + 15
 #: a linear spur mesh with its law resampled on the half-step grid of an RK4 clock (:mod:`gearmj.mj.grid`): the grid's
-#: length L in half steps (0: none), the address of its first row of :data:`CONDENSED` coefficients and the row
-#: stride (floats); the grid's rate 2/h (1/s) at :data:`GRID_RATE` of the float block
+#: length L in half steps (0: none), the address of its first row of
+#: :data:`~gearmj.mesh.spur.RATE_CONDENSED` coefficients and the row stride (floats); the grid's rate 2/h (1/s) at
+#: :data:`GRID_RATE` of the float block
 GRID = TAIL + 18
 #: a clock within this many half steps of a grid time reads the grid (the law moves by less than 1e-7 of its change
 #: over a half step); other clocks interpolate
@@ -299,8 +300,8 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
                 if ints[m, GRID] != grid_length:
                     grid_length = ints[m, GRID]
                     index = step % grid_length
-                row = carray(f64_at(ints[m, GRID + 1] + 8 * ints[m, GRID + 2] * index), (CONDENSED,))
-                normal, friction, moment_p, moment_g = condensed_loads(row, roll_rate, delta, delta_rate, forced)
+                row = carray(f64_at(ints[m, GRID + 1] + 8 * ints[m, GRID + 2] * index), (RATE_CONDENSED,))
+                normal, friction, moment_p, moment_g = rate_condensed_loads(row, delta, delta_rate, forced)
             else:
                 condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
                 normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
