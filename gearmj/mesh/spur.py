@@ -192,13 +192,14 @@ def load_directions(tables: np.ndarray, r_bp: float, r_bg: float) -> np.ndarray:
     return np.stack([-r_bp - mu * arm_p, r_bg + mu * arm_g, -one, one, mu, -mu])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def periodic_cell(phase: float, count: int) -> tuple[int, int, float]:
     """Cell of a uniform periodic grid of ``count`` nodes at ``phase`` (in periods): (j0, j1, weight of j1)."""
     x = phase * count
     j = math.floor(x)
     j0 = int(j) % count
-    return j0, (j0 + 1) % count, x - j
+    j1 = j0 + 1
+    return j0, j1 if j1 < count else 0, x - j
 
 
 @njit(cache=True, inline="always")
