@@ -39,7 +39,7 @@ MAX_ENTRIES = 32
 #: held contact modes (:attr:`PackedMeshes.holds`); for a helical mesh with stiffness-proportional damping the rank r
 #: of its stiffness factors (0: none) and their address. A linear spur mesh has one entry per distinct state slot, the
 #: selection entries on a slot summed (:func:`write_slot_rows`; its mesh rows unused)
-INT_BLOCK = 2 + 2 * MAX_ENTRIES + 21
+INT_BLOCK = 2 + 2 * MAX_ENTRIES + 18
 TAIL = 2 + 2 * MAX_ENTRIES
 #: a helical mesh with manufacturing errors: the nodes of its error loads (0: none) and their address at TAIL + 8, 9
 HELICAL_ERRORS = TAIL + 8
@@ -52,9 +52,10 @@ HELICAL_CONTACT = TAIL + 11
 COMPOSED = TAIL + 15
 #: a linear spur mesh with its law resampled on the half-step grid of an RK4 clock (:mod:`gearmj.mj.grid`): the grid's
 #: length L in half steps (0: none), the address of its first row of
-#: :data:`~gearmj.mesh.spur.RATE_CONDENSED` coefficients and the row stride (floats); the grid's rate 2/h (1/s) at
-#: :data:`GRID_RATE` of the float block
-GRID = TAIL + 18
+#: :data:`~gearmj.mesh.spur.RATE_CONDENSED` coefficients and the row stride (floats), in the slots a contact law's
+#: coast and per-pair tables take (on the cache line of the fields before them); the grid's rate 2/h (1/s) at
+#: :data:`GRID_RATE` of the float block, a helical mesh's beta
+GRID = TAIL + 7
 #: a clock within this many half steps of a grid time reads the grid (the law moves by less than 1e-7 of its change
 #: over a half step); other clocks interpolate
 GRID_TOLERANCE = 1e-7
@@ -66,8 +67,8 @@ GRID_TOLERANCE = 1e-7
 #: helical mesh with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
 CONTACT = LOADS + 4 * MAX_ENTRIES
-GRID_RATE = CONTACT + 2
-FLOAT_BLOCK = CONTACT + 3
+GRID_RATE = MAX_ENTRIES + 5
+FLOAT_BLOCK = CONTACT + 2
 
 
 def spur_load_rows(r_bp: float, r_bg: float) -> np.ndarray:
