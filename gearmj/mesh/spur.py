@@ -192,13 +192,14 @@ def load_directions(tables: np.ndarray, r_bp: float, r_bg: float) -> np.ndarray:
     return np.stack([-r_bp - mu * arm_p, r_bg + mu * arm_g, -one, one, mu, -mu])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def periodic_cell(phase: float, count: int) -> tuple[int, int, float]:
     """Cell of a uniform periodic grid of ``count`` nodes at ``phase`` (in periods): (j0, j1, weight of j1)."""
     x = phase * count
     j = math.floor(x)
     j0 = int(j) % count
-    return j0, (j0 + 1) % count, x - j
+    j1 = j0 + 1
+    return j0, j1 if j1 < count else 0, x - j
 
 
 @njit(cache=True, inline="always")
@@ -339,11 +340,37 @@ def blended_condensed(condensed: np.ndarray, base_pitch: float, roll: float, rol
     """(normal load, friction force, pinion and gear friction moments) of :func:`blended_mesh_loads` from the node
     sums of :func:`condensed_tables`, blended linearly in s between the two table positions around ``roll``."""
     j0, j1, w = periodic_cell(roll / base_pitch, condensed.shape[0])
-    out0, out1, out2, out3 = 0.0, 0.0, 0.0, 0.0
-    for grid, weight in ((j0, 1.0 - w), (j1, w)):
-        row = condensed[grid]
-        out0 += weight * (row[0] * delta + row[1] * delta_rate - forced * (row[2] + roll_rate * row[3]))
-        out1 += weight * (row[4] * delta + row[5] * delta_rate - forced * (row[6] + roll_rate * row[7]))
-        out2 += weight * (row[8] * delta + row[9] * delta_rate - forced * (row[10] + roll_rate * row[11]))
-        out3 += weight * (row[12] * delta + row[13] * delta_rate - forced * (row[14] + roll_rate * row[15]))
-    return out0, out1, out2, out3
+    a0, a1, a2, a3 = condensed_loads(condensed[j0], roll_rate, delta, delta_rate, forced)
+    b0, b1, b2, b3 = condensed_loads(condensed[j1], roll_rate, delta, delta_rate, forced)
+    v = 1.0 - w
+    return v * a0 + w * b0, v * a1 + w * b1, v * a2 + w * b2, v * a3 + w * b3
+
+
+#: columns of a row of :func:`rate_condensed`: for each of the four loads A, B and E + ds/dt D
+RATE_CONDENSED = 12
+
+
+def rate_condensed(rows: np.ndarray, roll_rate: float) -> np.ndarray:
+    """(K, 12) rows of 16 node sums (:data:`CONDENSED`) at one roll rate ds/dt (m/s): per load A, B, E + ds/dt D."""
+    sums = rows.reshape(-1, 4, 4)
+    return np.ascontiguousarray(np.concatenate([sums[:, :, :2], sums[:, :, 2:3] + roll_rate * sums[:, :, 3:]],
+                                               axis=2).reshape(-1, RATE_CONDENSED))
+
+
+@njit(cache=True, inline="always")
+def rate_condensed_loads(row: np.ndarray, delta: float, delta_rate: float,
+                         forced: float) -> tuple[float, float, float, float]:
+    """The four loads of :func:`condensed_loads` from one row of :func:`rate_condensed` (its roll rate)."""
+    return (row[0] * delta + row[1] * delta_rate - forced * row[2], row[3] * delta + row[4] * delta_rate - forced * row[5],
+            row[6] * delta + row[7] * delta_rate - forced * row[8], row[9] * delta + row[10] * delta_rate - forced * row[11])
+
+
+@njit(cache=True, inline="always")
+def condensed_loads(row: np.ndarray, roll_rate: float, delta: float, delta_rate: float,
+                    forced: float) -> tuple[float, float, float, float]:
+    """(normal load, friction force, pinion and gear friction moments) from one row of 16 node sums
+    (:func:`condensed_tables`): A delta + B delta' - forced (E + ds/dt D) for each."""
+    return (row[0] * delta + row[1] * delta_rate - forced * (row[2] + roll_rate * row[3]),
+            row[4] * delta + row[5] * delta_rate - forced * (row[6] + roll_rate * row[7]),
+            row[8] * delta + row[9] * delta_rate - forced * (row[10] + roll_rate * row[11]),
+            row[12] * delta + row[13] * delta_rate - forced * (row[14] + roll_rate * row[15]))

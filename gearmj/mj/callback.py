@@ -7,7 +7,7 @@ For each mesh of an attached :class:`~gearmj.system.TrainSystem` the callback ga
 from the pinion hinge (actual: s = r_bp phi_p + s_0), evaluates the law and adds the loads to ``qfrc_passive``.
 
 Two implementations: the compiled path, a numba ``cfunc`` that finds the ``mjData`` in a process-wide registry
-and calls :func:`gearmj.system.compiled.packed_mesh_loads` -- the body of the function the lumped RK4 steps
+and inlines :func:`gearmj.system.compiled.inlined_mesh_loads` -- the body of the function the lumped RK4 steps
 with -- on the data's arrays through their addresses; and the Python reference :class:`PythonMeshForce`
 (:func:`gearmj.system.compiled.reference_loads`). The callback is process-global; every entry is keyed by the
 ``mjData*`` address, so the callback does nothing for a model that was not attached (the guard). A system with
@@ -31,9 +31,10 @@ from numba.core.extending import intrinsic
 
 from gearmj.mj.builder import CLOCK_JOINT
 from gearmj.mj.frames import FrameMap, fold_frames, frame_map, mapped_meshes
+from gearmj.mj.grid import attach_grids
 from gearmj.system import TrainSystem
 from gearmj.system.compiled import ACTUAL, FLOAT_BLOCK, INT_BLOCK, PHASES, f64_at, i64_at, pack_meshes
-from gearmj.system.compiled import packed_mesh_loads, reference_loads
+from gearmj.system.compiled import inlined_mesh_loads, reference_loads
 
 # registry row: mjData*, qpos*, qvel*, qfrc_passive*, nq, nv, meshes, int block*, float block*, work*, clock address,
 # and for a system with planetary sets (gearmj.mj.frames; n = 0 otherwise): n, addresses*, speeds*, mapped*, E,
@@ -75,7 +76,7 @@ def _dispatch(registry_addr: int, data_addr: int) -> None:
             ints, floats = carray(i64_at(r[7]), (r[6], INT_BLOCK)), carray(f64_at(r[8]), (r[6], FLOAT_BLOCK))
             work = carray(f64_at(r[9]), (4, 12))
             if r[11] == 0:
-                packed_mesh_loads(qpos, qvel, qpos[r[10]], 1.0, qfrc, ints, floats, work)  # apply_meshes' body
+                inlined_mesh_loads(qpos, qvel, qpos[r[10]], 1.0, qfrc, ints, floats, work)  # apply_meshes' body
             else:
                 n, count = r[11], r[15]
                 mapped_meshes(qpos, qvel, qfrc, qpos[r[10]], carray(i64_at(r[12]), (n,)), carray(f64_at(r[13]), (n,)),
@@ -163,15 +164,16 @@ class _Registry:
         else:
             mujoco.set_mjcb_passive(None)
 
-    def add_compiled(self, data: mujoco.MjData, packed, clock: int, mapped=None) -> int:
+    def add_compiled(self, data: mujoco.MjData, packed, clock: int, mapped=None, grids=()) -> int:
         """Register ``data`` with its packed meshes; ``mapped``: (addresses, speeds, FrameMap) of a system with
-        planetary sets (its meshes then packed on the system's coordinates)."""
+        planetary sets (its meshes then packed on the system's coordinates); ``grids``: arrays the blocks point to
+        (:func:`gearmj.mj.grid.attach_grids`)."""
         free = np.flatnonzero(self.rows[:, 0] == 0)
         if not len(free):
             raise RuntimeError(f"more than {_CAPACITY} MuJoCo gear models attached at once")
         row = int(free[0])
         extra = [0] * (_ROW - 11)
-        keep = [packed]
+        keep = [packed, *grids]
         if mapped is not None:
             addresses, speeds, frames = mapped
             scratch = np.zeros((4, max(len(addresses), len(frames.targets))))
@@ -236,10 +238,11 @@ def attach(model: mujoco.MjModel, data: mujoco.MjData, system: TrainSystem, phas
     if compiled and frames is not None:  # the meshes read the system's coordinates gathered from the joints
         packed = pack_meshes(system, None, phase)
         turned = fold_frames(packed, system, frames) if PHASES[phase] != ACTUAL else None  # the constant part folded
-        row = REGISTRY.add_compiled(data, packed, clock, (addresses, system.speeds, turned or frames))
+        row = REGISTRY.add_compiled(data, packed, clock, (addresses, system.speeds, turned or frames),
+                                    attach_grids(packed, model.opt.timestep / 2))
     elif compiled:
         packed = pack_meshes(system, addresses, phase)
-        row = REGISTRY.add_compiled(data, packed, clock)
+        row = REGISTRY.add_compiled(data, packed, clock, grids=attach_grids(packed, model.opt.timestep / 2))
         holds = {m.name: hold for m, hold in zip(system.meshes, packed.holds) if hold is not None}
     else:
         handler = PythonMeshForce(system, addresses, clock, PHASES[phase])

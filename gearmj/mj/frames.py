@@ -36,7 +36,7 @@ import numpy as np
 
 from gearmj.model.planetary_schema import MEMBERS
 from gearmj.system import TrainSystem, reduction
-from gearmj.system.compiled import SPUR, PackedMeshes, packed_mesh_loads, slot_rows, write_slot_rows
+from gearmj.system.compiled import SPUR, PackedMeshes, inlined_mesh_loads, slot_rows, write_slot_rows
 from gearmj.system.planetary import SystemPlanetary, member_sense
 
 
@@ -84,6 +84,7 @@ def frame_map(system: TrainSystem) -> FrameMap | None:
     index = {c.name: i for i, c in enumerate(system.coordinates)}
     for record in system.planetary:
         entries += _set_entries(record, index, mapped)
+    entries.sort(key=lambda entry: entry[0])  # grouped by target (stable): the callback sums a target's entries once
     targets, sources = (np.array([e[k] for e in entries], dtype=np.int64) for k in (0, 1))
     terms = np.array([e[2:] for e in entries], dtype=float).reshape(-1, 4)
     return FrameMap(mapped, targets, sources, terms, _hold(system))
@@ -147,11 +148,12 @@ def _hold(system: TrainSystem) -> np.ndarray:
     return np.array([rigid, weighted / (rigid @ weighted), rigid @ stiffness, rigid @ damping])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, sources, terms, hold, ints, floats,
                   work, state) -> None:
     """The mesh loads of a system with planetary sets into ``qfrc`` (module docstring); ``state`` (4, max(n, E))
-    scratch: q, q', Q and the entries' coefficients at ``clock``."""
+    scratch: q, q', Q and the entries' coefficients at ``clock``. Inlined into the callback, as the mesh loads
+    (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 15 array arguments."""
     n = addresses.shape[0]
     z, rate, loads, coefficients = state[0], state[1], state[2], state[3]
     for i in range(n):
@@ -163,17 +165,26 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             z[i] = qpos[addresses[i]] - speeds[i] * clock
             rate[i] = qvel[addresses[i]] - speeds[i]
     last, cos, sin = math.nan, 1.0, 0.0
+    target, total, total_rate = -1, 0.0, 0.0
     for e in range(targets.shape[0]):
         w = terms[e, 3]
         if w != last:  # the entries of one set share the frame's rate: one cosine and sine per set
             last, cos, sin = w, math.cos(w * clock), math.sin(w * clock)
+        if targets[e] != target:  # a target's entries summed in registers (frame_map groups them)
+            if target >= 0:
+                z[target] += total
+                rate[target] += total_rate
+            target, total, total_rate = targets[e], 0.0, 0.0
         j = sources[e]
         value, value_rate = qpos[addresses[j]] - speeds[j] * clock, qvel[addresses[j]] - speeds[j]
         coefficient = terms[e, 0] + terms[e, 1] * cos + terms[e, 2] * sin
         coefficients[e] = coefficient
-        z[targets[e]] += coefficient * value
-        rate[targets[e]] += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
-    packed_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
+        total += coefficient * value
+        total_rate += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
+    if target >= 0:
+        z[target] += total
+        rate[target] += total_rate
+    inlined_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
     if hold.shape[0]:
         along = 0.0
         for i in range(n):

@@ -25,7 +25,8 @@ from gearmj.mesh.contact import LINEAR, blended_contact_loads
 from gearmj.mesh.helical_contact import SLICE_ROW, blended_slice_loads
 from gearmj.mesh.helical import (add_blended_error_loads, blended_helical_factor_loads, blended_helical_loads,
                                  blended_helical_stiffness_loads, stiffness_factors)
-from gearmj.mesh.spur import CONDENSED, blended_condensed, condensed_tables, mesh_loads, periodic_cell
+from gearmj.mesh.spur import (CONDENSED, RATE_CONDENSED, blended_condensed, condensed_tables, mesh_loads,
+                              periodic_cell, rate_condensed_loads)
 
 SPUR, HELICAL = 0, 1
 NOMINAL, ACTUAL = 0, 1
@@ -49,6 +50,15 @@ HELICAL_CONTACT = TAIL + 11
 #: :func:`composed_factors`): the number U of its distinct state slots (0: not composed), the address of the
 #: (P, 2, U, 2) composed factors and of the U slots
 COMPOSED = TAIL + 15
+#: a linear spur mesh with its law resampled on the half-step grid of an RK4 clock (:mod:`gearmj.mj.grid`): the grid's
+#: length L in half steps (0: none), the address of its first row of
+#: :data:`~gearmj.mesh.spur.RATE_CONDENSED` coefficients and the row stride (floats), in the slots a contact law's
+#: coast and per-pair tables take (on the cache line of the fields before them); the grid's rate 2/h (1/s) at
+#: :data:`GRID_RATE` of the float block, a helical mesh's beta
+GRID = TAIL + 7
+#: a clock within this many half steps of a grid time reads the grid (the law moves by less than 1e-7 of its change
+#: over a half step); other clocks interpolate
+GRID_TOLERANCE = 1e-7
 #: float block: coefficients[MAX_ENTRIES], r_bp, r_bg, table pitch (the period of a spur mesh's tables; a helical
 #: mesh's base pitch), roll speed, roll offset, and for a helical mesh
 #: whose damping tables are beta times its stiffness tables (stiffness-proportional mesh damping) beta (else -1);
@@ -57,6 +67,7 @@ COMPOSED = TAIL + 15
 #: helical mesh with errors the period of its error loads (m) at CONTACT
 LOADS = MAX_ENTRIES + 6
 CONTACT = LOADS + 4 * MAX_ENTRIES
+GRID_RATE = MAX_ENTRIES + 5
 FLOAT_BLOCK = CONTACT + 2
 
 
@@ -253,9 +264,20 @@ def apply_meshes(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float,
 @numba.njit(cache=True)
 def packed_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray,
                       ints: np.ndarray, floats: np.ndarray, work: np.ndarray) -> None:
-    """:func:`apply_meshes` on its arrays as given."""
+    """:func:`apply_meshes` on its arrays as given (a function of its own: the lumped kernels call it)."""
+    inlined_mesh_loads(q, q_rate, clock, forced, out, ints, floats, work)
+
+
+@numba.njit(cache=True, inline="always")
+def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: float, out: np.ndarray,
+                       ints: np.ndarray, floats: np.ndarray, work: np.ndarray) -> None:
+    """The body of :func:`packed_mesh_loads`, inlined into the MuJoCo callback: a call of a compiled function with
+    array arguments costs 18 or more ``NRT_incref``/``NRT_decref`` calls (null-checked, 13-20 ns per callback call
+    on a ``carray``); inlined into the caller that builds the ``carray``s, numba's reference-count pruning removes
+    them all."""
     local, local_rate, loads = work[0], work[1], work[2]
     base, tail = MAX_ENTRIES, TAIL
+    grid_rate, grid_length, step, index, on_grid = -1.0, 0, 0, 0, False  # the clock on a grid, found once per call
     for m in range(ints.shape[0]):
         count = ints[m, 1]
         r_bp, pitch = floats[m, base], floats[m, base + 2]
@@ -270,9 +292,21 @@ def packed_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: f
                 a = floats[m, LOADS + 4 * k]
                 delta -= a * q[ints[m, 2 + k]]
                 delta_rate -= a * q_rate[ints[m, 2 + k]]
-            condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
-            normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
-                                                                     delta_rate, forced)
+            if ints[m, GRID] > 0 and floats[m, GRID_RATE] != grid_rate:
+                grid_rate, grid_length = floats[m, GRID_RATE], 0
+                x = clock * grid_rate
+                step = round(x)
+                on_grid = abs(x - step) <= GRID_TOLERANCE
+            if ints[m, GRID] > 0 and on_grid:  # the law at a grid time: one row, no blend
+                if ints[m, GRID] != grid_length:
+                    grid_length = ints[m, GRID]
+                    index = step % grid_length
+                row = carray(f64_at(ints[m, GRID + 1] + 8 * ints[m, GRID + 2] * index), (RATE_CONDENSED,))
+                normal, friction, moment_p, moment_g = rate_condensed_loads(row, delta, delta_rate, forced)
+            else:
+                condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
+                normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
+                                                                         delta_rate, forced)
             for k in range(count):
                 at = LOADS + 4 * k
                 out[ints[m, 2 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
