@@ -64,6 +64,8 @@ def cyclic_symmetry(system: TrainSystem) -> CyclicSymmetry | None:
     a multiple of N (the lags on the grid), else None."""
     if len(system.planetary) != 1 or len(system.meshes) != len(system.planetary[0].mesh_names):
         return None
+    if any(mesh.kind != "spur" for mesh in system.meshes):  # a helical set (gearmj.system.helical_planetary)
+        return None
     record = system.planetary[0]
     part, count = record.part, record.part.planets
     if part.pset.planet_angles is not None or any(any(e) for e in part.pin_errors) or any(

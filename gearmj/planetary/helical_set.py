@@ -127,20 +127,27 @@ def _out_of_plane(support: Support, inertia: float, mass: float, zeta: float, la
     return OutOfPlane(inertia, axial, tilt, damping(axial, mass), damping(tilt, inertia))
 
 
+def out_of_plane_parameters(pset: PlanetarySet) -> dict[str, OutOfPlane]:
+    """The axial and tilting parameters of the sun, ring, carrier and planets (their pins): diametral inertias
+    (:func:`gearmj.mesh.helical.diametral_inertia`; the ring a thin ring J/2 + m b^2/12, the carrier a plate J/2),
+    the supports' ``bearing_stiffness_z`` and ``tilt_stiffness`` with 2 zeta sqrt(k m) damping."""
+    zeta = pset.damping.bearing_ratio
+    ring, carrier = pset.ring, pset.carrier
+    ring_tilt = ring.polar_inertia / 2 + ring.mass * ring.face_width**2 / 12
+    return {"sun": _out_of_plane(pset.sun.support, diametral_inertia(pset.sun), pset.sun.mass, zeta, "sun"),
+            "ring": _out_of_plane(ring.support, ring_tilt, ring.mass, zeta, "ring"),
+            "carrier": _out_of_plane(carrier.support, carrier.polar_inertia / 2, carrier.mass, zeta, "carrier"),
+            "planet": _out_of_plane(pset.planet.support, diametral_inertia(pset.planet), pset.planet.mass, zeta,
+                                    "planet", finite=True)}
+
+
 def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> HelicalSet:
     """The six-DOF model of ``pset`` with ``helix`` (default ``pset.helix``; module doc)."""
     helix = helix or pset.helix
     if helix is None:
         raise ModelError("the set has no helix (helix_angle = 0): use gearmj.planetary.system for a spur set.")
     hand = planet_hand(helix)
-    zeta = pset.damping.bearing_ratio
-    ring, carrier = pset.ring, pset.carrier
-    ring_tilt = ring.polar_inertia / 2 + ring.mass * ring.face_width**2 / 12
-    out = {"sun": _out_of_plane(pset.sun.support, diametral_inertia(pset.sun), pset.sun.mass, zeta, "sun"),
-           "ring": _out_of_plane(ring.support, ring_tilt, ring.mass, zeta, "ring"),
-           "carrier": _out_of_plane(carrier.support, carrier.polar_inertia / 2, carrier.mass, zeta, "carrier"),
-           "planet": _out_of_plane(pset.planet.support, diametral_inertia(pset.planet), pset.planet.mass, zeta,
-                                   "planet", finite=True)}
+    out = out_of_plane_parameters(pset)
     tset = transverse_set(pset, helix)
     geom = planetary_geometry(tset)
     cycles = planetary_meshes(tset, geom)

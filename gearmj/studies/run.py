@@ -94,7 +94,7 @@ def run(model: GearPair | GearTrain, engine: str | None = None, options: RunOpti
     engine = train.solver.engine if engine is None else engine
     if engine not in ENGINES:
         raise ModelError(f"engine = {engine!r} is not one of {', '.join(ENGINES)}.")
-    if train.planetary:  # a helical planetary set runs its own six-DOF model (docs/planetary.md)
+    if train.planetary and (options.dof or train.solver.dof) != 12:  # a helical set by itself (docs/planetary.md)
         from gearmj.planetary.helical_run import helical_part, run_helical_set
 
         if helical_part(train) is not None and engine == "mujoco":

@@ -58,7 +58,8 @@ def compile_system(train: GearTrain, dof: int | None = None, *, stiffness: dict 
     if train.planetary and dof == 1:
         raise ModelError(f"solver.dof = 1: the planetary set {next(iter(train.planetary))!r} needs the translations of "
                          "its members and planets (dof 6; a torsional model would need rigid planet pins).")
-    if dof == 12 and not any(m.pair.is_helical for m in train.meshes.values()):
+    if dof == 12 and not any(m.pair.is_helical for m in train.meshes.values()) and not any(
+            p.pset.helix is not None for p in train.planetary.values()):
         if not train.meshes:
             raise ModelError("solver.dof = 12: the train has no helical mesh (planetary sets are planar); use dof 6.")
         pair = train.reference_mesh.pair
@@ -68,7 +69,7 @@ def compile_system(train: GearTrain, dof: int | None = None, *, stiffness: dict 
         if not mesh.pair.operating.speed > 0:
             raise ModelError(f"operating.speed = {mesh.pair.operating.speed:.6g} rad/s must be positive (mesh {name}).")
     coordinates, extra = _rotations(train)
-    coordinates = set_coordinates(train, coordinates + _translations(train, dof))
+    coordinates = set_coordinates(train, coordinates + _translations(train, dof), dof)
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
     springs = _bearings(train, coordinates, index) + _torsion(train, coordinates, index)
@@ -86,7 +87,7 @@ def compile_system(train: GearTrain, dof: int | None = None, *, stiffness: dict 
     sets = []
     for name, part in train.planetary.items():
         record, own_springs, own_meshes = compile_set(train, part, coordinates, stations, (stiffness or {}).get(name),
-                                                      laws)
+                                                      laws, dof)
         sets.append(record)
         springs += own_springs
         meshes += own_meshes

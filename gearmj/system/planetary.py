@@ -79,10 +79,10 @@ class SystemPlanetary:
 
     def row(self, lp_row: np.ndarray, size: int) -> np.ndarray:
         """A row over Lin & Parker's coordinates as a row over the system's ``size`` coordinates."""
-        return _to_system(np.asarray(lp_row, dtype=float), self.index, self.scale, size)
+        return to_system(np.asarray(lp_row, dtype=float), self.index, self.scale, size)
 
 
-def _to_system(lp_row: np.ndarray, index, scale, size: int) -> np.ndarray:
+def to_system(lp_row: np.ndarray, index, scale, size: int) -> np.ndarray:
     row = np.zeros(size)
     for j, value in enumerate(lp_row):
         if value and index[j] >= 0:
@@ -113,9 +113,10 @@ def planet_speed(part: PlanetaryPart) -> float:
     return geom.pinion.base_radius * (sun - carrier) / geom.gear.base_radius
 
 
-def set_coordinates(train: GearTrain, coordinates: list[Coordinate]) -> list[Coordinate]:
+def set_coordinates(train: GearTrain, coordinates: list[Coordinate], dof: int = 6) -> list[Coordinate]:
     """The train's coordinates with every set's own: its members' inertia added to the hinges of gearless shafts
-    they are joined to rigidly, then per set its member hinges, member translations and planet coordinates."""
+    they are joined to rigidly, then per set its member hinges, member translations and planet coordinates (a
+    helical set at ``dof`` 12: six per member, :func:`gearmj.system.helical_planetary.helical_translations`)."""
     coordinates = list(coordinates)
     where = {c.name: i for i, c in enumerate(coordinates)}
     for part in train.planetary.values():
@@ -131,6 +132,12 @@ def set_coordinates(train: GearTrain, coordinates: list[Coordinate]) -> list[Coo
                 coordinates[where[name]] = dataclasses.replace(c, inertia=c.inertia + inertia)
             else:
                 coordinates.append(Coordinate(name, "hinge", "spin", inertia, abs(part.members[member].speed)))
+        if part.pset.helix is not None and dof == 12:
+            from gearmj.system.helical_planetary import helical_translations
+
+            coordinates += helical_translations(part)
+            where = {c.name: i for i, c in enumerate(coordinates)}
+            continue
         for member in CENTRAL:
             if math.isfinite(part.members[member].bearing_stiffness):
                 coordinates += [Coordinate(f"{part.name}_{member}_{axis}", "slide", axis, bodies[member].mass)
@@ -150,20 +157,26 @@ def static_analysis(part: PlanetaryPart):
 
 
 def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordinate], stations: dict[str, int],
-                static=None, laws: bool = True) -> tuple[SystemPlanetary, list[Spring], list[SystemMesh]]:
+                static=None, laws: bool = True, dof: int = 6) -> tuple[SystemPlanetary, list[Spring], list[SystemMesh]]:
     """The set ``part`` on the system's ``coordinates`` (``stations``: each shaft's first station hinge): its record,
-    springs and meshes (module docstring). ``static`` = :func:`static_analysis` skips the stiffness analyses;
-    ``laws=False`` leaves the mesh laws out (a scene)."""
+    springs and meshes (module docstring; a helical set at ``dof`` 12: :mod:`gearmj.system.helical_planetary`).
+    ``static`` = :func:`static_analysis` skips the stiffness analyses; ``laws=False`` leaves the mesh laws out (a
+    scene)."""
+    if part.pset.helix is not None and dof == 12 and laws:
+        from gearmj.system.helical_planetary import compile_helical_set
+
+        return compile_helical_set(train, part, coordinates, stations)
     if part.pset.helix is not None:
-        raise ModelError(f"planetary.{part.name}: a helical set is not part of the train system yet (its members "
-                         "have six degrees of freedom); gearmj run (both engines), compare, campbell, info and sweep "
-                         "(lumped) take it by itself (docs/planetary.md, helical sets).")
+        raise ModelError(f"planetary.{part.name}: a helical set is not part of the train system yet at solver.dof = "
+                         f"{dof}{' (a scene)' if dof == 12 else ''} (its members have six degrees of freedom: use "
+                         "solver.dof = 12 or --dof 12 for the lumped engine); gearmj run (both engines), compare, "
+                         "campbell, info and sweep (lumped) take it by itself (docs/planetary.md, helical sets).")
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None
     params = _parameters(part, cycles)
     lp_index, lp_scale, hinges = _lp_map(part, params, index)
-    springs = _springs(part, params, lp_index, lp_scale, coordinates, stations)
+    springs = set_springs(part, zip(_labels(part), bearing_rows(params)), lp_index, lp_scale, coordinates, stations)
     meshes = _meshes(train, part, params, cycles, lp_index, lp_scale, hinges, size)
     _, damping, stiffness, force = time_invariant_parts(params)
     k_b, c_b, f_b = bearing_matrices(params)
@@ -171,7 +184,8 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     for j, (i, s) in enumerate(zip(lp_index, lp_scale)):
         if i >= 0:
             expand[j, i] = s
-    rigid, relative, replaced = _relative(part, params, lp_index, springs, meshes, size, hinges)
+    slots = [(lp_index[planet_index(n) + 1], lp_index[planet_index(n) + 2]) for n in range(part.planets)]
+    rigid, relative, replaced = relative_rows(part, params.carrier.radius, slots, springs, meshes, size)
     record = SystemPlanetary(part.name, part, params, cycles, lp_index, lp_scale, hinges,
                              tuple(m.name for m in meshes), expand.T @ (stiffness - k_b) @ expand,
                              expand.T @ (damping - c_b) @ expand, expand.T @ (force - f_b), rigid, relative, replaced)
@@ -210,19 +224,28 @@ def _lp_map(part: PlanetaryPart, params: LumpedPlanetary, index: dict[str, int])
     return tuple(lp_index), tuple(lp_scale), hinges
 
 
-def _springs(part, params, lp_index, lp_scale, coordinates, stations) -> list[Spring]:
-    """Housing bearings, pins and the hold from phase A's rows (a one-coordinate row normalised to a unit row), and
-    the joints of members to their shafts (2 zeta sqrt(k J_a J_b / (J_a + J_b)))."""
+def _labels(part: PlanetaryPart) -> list[tuple[str, str]]:
+    """(owner, axis) of every row of :func:`gearmj.planetary.lumped.bearing_rows`."""
+    labels = [(m, axis) for m in CENTRAL for axis in ("x", "y", "hold")]
+    return labels + [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in ("radial", "tangential")]
+
+
+#: the axes of a planet pin's springs (a helical set's pins also have axial and tilting ones)
+PIN_AXES = ("radial", "tangential", "axial", "tilt_r", "tilt_t")
+
+
+def set_springs(part, rows, lp_index, lp_scale, coordinates, stations) -> list[Spring]:
+    """Housing bearings, pins and the hold from the set's rows ``((owner, axis), (row, k, c, offset))`` over its own
+    coordinates (a one-coordinate row normalised to a unit row), and the joints of members to their shafts (2 zeta
+    sqrt(k J_a J_b / (J_a + J_b)))."""
     size = len(coordinates)
     springs = []
-    labels = [(m, axis) for m in CENTRAL for axis in ("x", "y", "hold")]
-    labels += [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in ("radial", "tangential")]
-    for (owner, axis), (lp_row, stiffness, damping, offset) in zip(labels, bearing_rows(params)):
-        row = _to_system(lp_row, lp_index, lp_scale, size)
+    for (owner, axis), (lp_row, stiffness, damping, offset) in rows:
+        row = to_system(lp_row, lp_index, lp_scale, size)
         if math.isinf(stiffness) or not np.any(row) or (stiffness == 0 and damping == 0):
             continue
         entries = tuple(int(j) for j in np.flatnonzero(row))
-        if axis in ("radial", "tangential"):
+        if axis in PIN_AXES:
             springs.append(Spring(f"{part.name}_{owner}_pin_{axis}", "pin", entries, tuple(row[list(entries)]),
                                   stiffness, damping, part=f"{part.name}_{owner}", axis=axis, offset=offset))
             continue
@@ -260,8 +283,8 @@ def _meshes(train, part, params, cycles, lp_index, lp_scale, hinges, size) -> li
         tables = (cycles.sun, cycles.ring) if cycles is not None else (None, None)
         for central, table, lag in (("sun", tables[0], sun_lags[n]), ("ring", tables[1], ring_lags[n])):
             cycle, offset = phased_cycle(table, lag) if table is not None else (None, float((-lag % 1.0) * pitch))
-            lp = _selection(params, n, central)
-            full = np.array([_to_system(r, lp_index, lp_scale, size) for r in lp])
+            lp = mesh_selection_rows(params, n, central)
+            full = np.array([to_system(r, lp_index, lp_scale, size) for r in lp])
             indices = tuple(int(j) for j in np.flatnonzero(np.abs(full).sum(axis=0)))
             pinion, gear = (central, planet) if central == "sun" else (planet, central)
             meshes.append(SystemMesh(
@@ -273,7 +296,7 @@ def _meshes(train, part, params, cycles, lp_index, lp_scale, hinges, size) -> li
     return meshes
 
 
-def _selection(params: LumpedPlanetary, n: int, central: str) -> np.ndarray:
+def mesh_selection_rows(params: LumpedPlanetary, n: int, central: str) -> np.ndarray:
     """(6, 3 (N + 3)) mesh coordinates (theta_p, theta_g, x_p, x_g, y_p, y_g) of planet n's mesh with ``central`` in
     Lin & Parker's coordinates: the rotations from phase A's arm rows, the translations of the pinion (+) and the
     gear (-) along the line of action (the rows of delta) and the friction direction (the rows of h0)."""
@@ -291,18 +314,18 @@ def _selection(params: LumpedPlanetary, n: int, central: str) -> np.ndarray:
                      part_of(rows.h0, pinion), -part_of(rows.h0, gear)])
 
 
-def _relative(part, params, lp_index, springs, meshes, size, hinges):
+def relative_rows(part, carrier_radius: float, slots, springs, meshes, size):
     """(rigid, relative, replaced) for the reduction: the rigid rotation's components on the planets (their
     absolute speed) and their tangential coordinates (r_c Omega_c), the relative rows (mesh deflections, the hold,
-    the pins' tangential deflections) and the tangential coordinates those replace."""
+    the pins' tangential deflections) and the tangential coordinates those replace; ``slots`` the system coordinates
+    (tangential, hinge) of every planet."""
     omega_c = part.members["carrier"].speed
     rigid, replaced, relative = {}, [], [(f"{m.name}_dte", m.dte_row(size)) for m in meshes]
     relative += [(s.name, s.row(size)) for s in springs if s.kind == "hold"]
-    for n in range(part.planets):
-        p = planet_index(n)
-        rigid[lp_index[p + 1]] = params.carrier.radius * omega_c
-        rigid[lp_index[p + 2]] = part.direction * (planet_speed(part) - omega_c)
-        replaced.append(lp_index[p + 1])
+    for n, (tangential, hinge) in enumerate(slots):
+        rigid[tangential] = carrier_radius * omega_c
+        rigid[hinge] = part.direction * (planet_speed(part) - omega_c)
+        replaced.append(tangential)
         pin = next(s for s in springs if s.name == f"{part.name}_planet{n + 1}_pin_tangential")
         relative.append((pin.name, pin.row(size)))
     return rigid, tuple(relative), tuple(replaced)
@@ -319,6 +342,9 @@ def set_outputs(sets, coordinates: list[Coordinate], springs: list[Spring]) -> d
     zero = np.zeros(size)
     outputs = {}
     for record in sets:
+        if not isinstance(record, SystemPlanetary):  # a helical set carries its own (gearmj.system.helical_planetary)
+            outputs |= record.outputs
+            continue
         own = [s for s in springs if s.part.startswith(f"{record.name}_")]
         omega = record.carrier_speed
         for spring in own:
