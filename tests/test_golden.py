@@ -30,8 +30,9 @@ from gearmj.cli import main
 GOLDEN = Path(__file__).parent / "golden"
 RTOL, LIST_ATOL = 1e-6, 1e-9
 _NUMBER = re.compile(r"[-+]?\d+\.?\d*(?:[eE][-+]?\d+)?")
-#: runs over 1 s (the six-DOF helical planetary set's shooting, 2 s; the planetary + spur train, 1.5 s) are slow
-SLOW_RUNS = {("planetary_helical", "run"), ("planetary_two_stage", "run")}
+#: runs over 1 s (the six-DOF helical planetary set's shooting, 2 s; the planetary + spur train, 1.5 s; the helical
+#: planetary + helical pair train, 3 s) are slow
+SLOW_RUNS = {("planetary_helical", "run"), ("planetary_two_stage", "run"), ("planetary_helical_two_stage", "run")}
 CASES = [(m.name, command) for m in bundled_models() for command in ("info", "run")] + \
         [(m.name, "stiffness") for m in bundled_models() if m.kind != "gear train"]
 

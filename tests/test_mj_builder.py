@@ -22,7 +22,7 @@ from gearmj.system import compile_system
 from conftest import MODELS, ROOT
 
 #: every bundled model with a train system (a helical planetary set has none yet: docs/planetary.md, helical sets)
-MODEL_FILES = sorted(p for p in MODELS.glob("*.toml") if p.stem != "planetary_helical")
+MODEL_FILES = sorted(p for p in MODELS.glob("*.toml") if not p.stem.startswith("planetary_helical"))
 
 
 @pytest.fixture(scope="module", params=MODEL_FILES, ids=lambda p: p.stem)

@@ -21,6 +21,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from gearmj.errors import ModelError
 from gearmj.mj.meshes import gear_mesh, plate_mesh, ring_mesh, stl_bytes
 from gearmj.model.layout import tooth_angles
 from gearmj.system.planetary import SystemPlanetary, hinge_name
@@ -40,6 +41,10 @@ class SetBuilder:
     """Writes the bodies of one set into a :class:`gearmj.mj.builder._Builder`'s tree."""
 
     def __init__(self, builder, record: SystemPlanetary) -> None:
+        if not isinstance(record, SystemPlanetary):  # gearmj.system.helical_planetary
+            raise ModelError(f"planetary.{record.name}: a helical set in the train system (dof 12) runs on the lumped "
+                             "engine; MuJoCo takes a helical set only as a train of its own at dof 6 (gearmj run "
+                             "<file> --engine mujoco without --dof; docs/planetary.md).")
         self.builder, self.record, self.part = builder, record, record.part
         self.system = builder.system
         self.index = {c.name: i for i, c in enumerate(self.system.coordinates)}

@@ -37,14 +37,15 @@ from gearmj.system.timestep import check_rk4_stability
 
 
 def helical_part(train):
-    """The train's helical set (a :class:`gearmj.model.planetary.PlanetaryPart`), or None when it has none; a helical
-    set among other stages is refused."""
+    """The train's helical set (a :class:`gearmj.model.planetary.PlanetaryPart`) for this module's own six-DOF run, or
+    None when it has none or the train asks for ``solver.dof = 12`` (the train system then takes it,
+    :mod:`gearmj.system.helical_planetary`); a helical set among other stages below dof 12 is refused."""
     helical = [part for part in train.planetary.values() if part.pset.helix is not None]
-    if not helical:
+    if not helical or train.solver.dof == 12:
         return None
     if len(train.planetary) > 1 or train.meshes:
-        raise ModelError(f"planetary.{helical[0].name}: a helical set runs only as a train of its own (gearless shafts "
-                         "on its members); other stages and sets with it are not supported yet.")
+        raise ModelError(f"planetary.{helical[0].name}: a helical set with other stages or sets runs in the train system "
+                         f"at solver.dof = 12 (here {train.solver.dof}); set solver.dof = 12.")
     for member, given in helical[0].members.items():
         if given.shaft is not None and np.isfinite(given.joint_stiffness):
             raise ModelError(f"planetary.{helical[0].name}.{member}.torsional_stiffness: a helical set's members turn "

@@ -28,8 +28,9 @@ are joined to rigidly), ``<set>_<member>_x/_y/_z/_tx/_ty`` (absent when that sup
   frame's terms (:func:`gearmj.planetary.helical_lumped.gyroscopic_parts`).
 
 The parameters are those of the set's own six-DOF model (:func:`gearmj.planetary.helical_set.helical_parameters`),
-so the system equals it (consistency: :mod:`tests.test_planetary_helical_system`). Not taken (one sentence each):
-pin position errors, a scene (``laws=False``).
+so the system equals it (consistency: tests/test_planetary_helical_system.py). Refused where the model is read or by
+:func:`gearmj.planetary.helical_system.check_set` (one sentence each): pin position errors, friction other than
+Coulomb's, mesh damping other than proportional; a scene (``laws=False``) by :func:`gearmj.system.planetary.compile_set`.
 """
 
 from __future__ import annotations
@@ -39,7 +40,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from gearmj.errors import ModelError
 from gearmj.mesh.helical import HelicalMeshTables, stiffness_density
 from gearmj.mesh.spur import effective_mass, proportional_damping_factor
 from gearmj.model.planetary import PlanetaryPart
@@ -134,9 +134,6 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
     """The helical set ``part`` on the system's ``coordinates``: its record, springs and meshes (module docstring)."""
     pset = part.pset
     check_set(pset)
-    if any(any(e) for e in part.pin_errors):
-        raise ModelError(f"planetary.{part.name}.planet_errors: pin position errors are not modelled for a helical set "
-                         "(give them for a spur set); leave them out.")
     helical = helical_parameters(pset)
     params = helical.params
     index = {c.name: i for i, c in enumerate(coordinates)}
