@@ -67,8 +67,8 @@ def check_options(part, engine: str, options) -> None:
         raise ModelError(f"{prefix}: a helical set is shot to its periodic steady state by its six-DOF model; leave "
                          "out --method (shooting only).")
     if options.dof not in (None, 6):
-        raise ModelError(f"{prefix}: --dof {options.dof}: a helical set has its own six-DOF-per-member model; leave "
-                         "out --dof.")
+        raise ModelError(f"{prefix}: --dof {options.dof}: a helical set has six degrees of freedom per member; leave "
+                         "out --dof (its own model) or give --dof 12 (the train system, lumped engine).")
     if options.drive != "torque":
         raise ModelError(f"{prefix}: --drive {options.drive}: a helical set runs on the torque drive only.")
 
