@@ -52,8 +52,8 @@ from gearmj.planetary.lumped import time_invariant_parts as planar_parts
 from gearmj.planetary.meshes import ring_effective_mass, ring_view
 from gearmj.planetary.phasing import mesh_lags
 from gearmj.system.model import Coordinate, Spring, SystemMesh
-from gearmj.system.planetary import (hinge_name, member_sense, mesh_selection_rows, relative_rows, set_springs,
-                                     to_system)
+from gearmj.system.planetary import (bearing_labels, hinge_name, member_sense, mesh_selection_rows, planet_speed,
+                                     relative_rows, set_springs, to_system)
 
 #: the axes of the out-of-plane springs of :func:`out_of_plane_rows`: per central member, then per planet pin
 CENTRAL_OUT = ("z", "tx", "ty")
@@ -116,8 +116,6 @@ def helical_translations(part: PlanetaryPart) -> list[Coordinate]:
                 tilt = axis.startswith("t")
                 coordinates.append(Coordinate(f"{part.name}_{member}_{axis}", "hinge" if tilt else "slide", axis,
                                               out[member].diametral_inertia if tilt else body.mass))
-    from gearmj.system.planetary import planet_speed
-
     planet = pset.planet
     for n in range(1, part.planets + 1):
         for axis in PLANET_AXES[:5]:
@@ -141,7 +139,7 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
     lp_index, lp_scale, hinges = _six_dof_map(part, helical, index)
     embed = planar_embedding(part.planets)
     rows = [(label, (embed @ row, k, c, offset)) for label, (row, k, c, offset)
-            in zip(_planar_labels(part), bearing_rows(params.planar))]
+            in zip(bearing_labels(part), bearing_rows(params.planar))]
     labels = [(m, axis) for m in CENTRAL for axis in CENTRAL_OUT]
     labels += [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in PIN_OUT]
     rows += [(label, (row, k, c, 0.0)) for label, (row, k, c) in zip(labels, out_of_plane_rows(params))]
@@ -160,11 +158,6 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
                      frame_force=x.T @ (embed @ (f_planar - f_b)), rigid=rigid, relative=relative, replaced=replaced,
                      outputs=_outputs(record, params, springs, size))
     return record, springs, meshes
-
-
-def _planar_labels(part: PlanetaryPart) -> list[tuple[str, str]]:
-    labels = [(m, axis) for m in CENTRAL for axis in ("x", "y", "hold")]
-    return labels + [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in ("radial", "tangential")]
 
 
 def _six_dof_map(part: PlanetaryPart, helical: HelicalSet, index: dict[str, int]):

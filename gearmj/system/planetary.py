@@ -176,7 +176,7 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None
     params = _parameters(part, cycles)
     lp_index, lp_scale, hinges = _lp_map(part, params, index)
-    springs = set_springs(part, zip(_labels(part), bearing_rows(params)), lp_index, lp_scale, coordinates, stations)
+    springs = set_springs(part, zip(bearing_labels(part), bearing_rows(params)), lp_index, lp_scale, coordinates, stations)
     meshes = _meshes(train, part, params, cycles, lp_index, lp_scale, hinges, size)
     _, damping, stiffness, force = time_invariant_parts(params)
     k_b, c_b, f_b = bearing_matrices(params)
@@ -224,7 +224,7 @@ def _lp_map(part: PlanetaryPart, params: LumpedPlanetary, index: dict[str, int])
     return tuple(lp_index), tuple(lp_scale), hinges
 
 
-def _labels(part: PlanetaryPart) -> list[tuple[str, str]]:
+def bearing_labels(part: PlanetaryPart) -> list[tuple[str, str]]:
     """(owner, axis) of every row of :func:`gearmj.planetary.lumped.bearing_rows`."""
     labels = [(m, axis) for m in CENTRAL for axis in ("x", "y", "hold")]
     return labels + [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in ("radial", "tangential")]
