@@ -128,7 +128,34 @@ def _set_entries(record: SystemPlanetary, index: dict[str, int], mapped: np.ndar
             sense = member_sense(part, "carrier")
             add(tangential, carrier, r_c * sense)
             add(spin, carrier, -sense * part.direction)  # the planet's hinge turns along -direction
+        if f"{part.name}_planet{n + 1}_z" in index:  # a helical set (gearmj.system.helical_planetary): the pin's
+            _six_dof_planet(part.name, n, psi, r_c, index, add, turn)  # axial slide and tilts on the carrier's
+    for m in MEMBERS:  # a helical set's member tilts turn into the frame as its slides
+        tilts = [index.get(f"{part.name}_{m}_{axis}") for axis in ("tx", "ty")]
+        if tilts[0] is not None:
+            for k in range(2):
+                for col in range(2):
+                    add(tilts[k], tilts[col], 0.0, *turn[(k, col)])
     return entries
+
+
+def _six_dof_planet(name: str, n: int, psi: float, r_c: float, index: dict, add, turn: dict) -> None:
+    """The entries of planet n's z, t_r, t_t of a helical set: its joints (relative to the carrier) plus the carrier's
+    z and its tilts t = F^T t_world at the pin, z_n += r_c (t_x sin psi - t_y cos psi), t_r += t . e_r, t_t += t . e_t
+    (the pin rows of :func:`gearmj.planetary.helical_lumped.out_of_plane_rows`)."""
+    z, tr, tt = (index[f"{name}_planet{n + 1}_{axis}"] for axis in ("z", "tr", "tt"))
+    for target in (z, tr, tt):
+        add(target, target, 1.0)
+    if f"{name}_carrier_z" in index:
+        add(z, index[f"{name}_carrier_z"], 1.0)
+    carrier = [index.get(f"{name}_carrier_{axis}") for axis in ("tx", "ty")]
+    if carrier[0] is None:
+        return
+    cos, sin = math.cos(psi), math.sin(psi)
+    for target, weights in ((z, (r_c * sin, -r_c * cos)), (tr, (cos, sin)), (tt, (-sin, cos))):
+        for col in range(2):
+            add(target, carrier[col], 0.0, *(weights[0] * turn[(0, col)][k] + weights[1] * turn[(1, col)][k]
+                                            for k in range(2)))
 
 
 def _member_slides(name: str, index: dict[str, int]) -> dict[str, list]:

@@ -21,12 +21,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from gearmj.errors import ModelError
 from gearmj.mj.meshes import gear_mesh, plate_mesh, ring_mesh, stl_bytes
 from gearmj.model.layout import tooth_angles
 from gearmj.system.planetary import SystemPlanetary, hinge_name
 
-AXES = {"x": "1 0 0", "y": "0 1 0"}
+AXES = {"x": "1 0 0", "y": "0 1 0", "tx": "1 0 0", "ty": "0 1 0"}
 
 
 def _fmt(values) -> str:
@@ -41,10 +40,6 @@ class SetBuilder:
     """Writes the bodies of one set into a :class:`gearmj.mj.builder._Builder`'s tree."""
 
     def __init__(self, builder, record: SystemPlanetary) -> None:
-        if not isinstance(record, SystemPlanetary):  # gearmj.system.helical_planetary
-            raise ModelError(f"planetary.{record.name}: a helical set in the train system (dof 12) runs on the lumped "
-                             "engine; MuJoCo takes a helical set only as a train of its own at dof 6 (gearmj run "
-                             "<file> --engine mujoco without --dof; docs/planetary.md).")
         self.builder, self.record, self.part = builder, record, record.part
         self.system = builder.system
         self.index = {c.name: i for i, c in enumerate(self.system.coordinates)}
@@ -59,17 +54,19 @@ class SetBuilder:
 
     def _member(self, body: ET.Element, member: str, angles: dict[str, float]) -> None:
         part, pset = self.part, self.part.pset
-        for axis in ("x", "y"):
+        for axis, kind in (("x", "slide"), ("y", "slide"), ("z", "slide"), ("tx", "hinge"), ("ty", "hinge")):
             name = f"{part.name}_{member}_{axis}"
-            if name in self.index:
-                self.builder.joint(body, name, "slide", AXES[axis])
+            if name in self.index:  # z and the tilts: a helical set (gearmj.system.helical_planetary)
+                self.builder.joint(body, name, kind, AXES[axis] if axis != "z" else _fmt([0, 0, part.sense]))
         hinge = hinge_name(part, member)
         inertia = self.system.coordinates[self.index[hinge]].inertia if hinge is not None else 1.0
-        if hinge is not None:
+        if hinge is not None:  # the spin last: the tilts' axes stay in the housing
             sense = -1.0 if part.members[member].speed < 0 else 1.0
             self.builder.joint(body, hinge, "hinge", _fmt([0, 0, part.sense * sense]))
         mass = {"sun": pset.sun.mass, "ring": pset.ring.mass, "carrier": pset.carrier.mass}[member]
-        ET.SubElement(body, "inertial", pos="0 0 0", mass=_fmt(mass), diaginertia=_fmt([inertia / 2, inertia / 2,
+        tilt = f"{part.name}_{member}_tx"
+        diametral = self.system.coordinates[self.index[tilt]].inertia if tilt in self.index else inertia / 2
+        ET.SubElement(body, "inertial", pos="0 0 0", mass=_fmt(mass), diaginertia=_fmt([diametral, diametral,
                                                                                         inertia]))
         geom = part.geometry
         alpha = geom.sun_mesh.reference_pressure_angle
@@ -95,15 +92,22 @@ class SetBuilder:
         body = ET.SubElement(carrier, "body", name=name, pos=_fmt([r_c * math.cos(beta), r_c * math.sin(beta), 0]))
         tangent = beta + part.sense * math.pi / 2
         springs = {s.name: s for s in self.system.springs if s.kind == "pin" and s.part == name}
-        for axis, direction in (("radial", beta), ("tangential", tangent)):
-            spring = springs[f"{name}_pin_{axis}"]
-            ET.SubElement(body, "joint", name=f"{name}_{axis}", type="slide",
-                          axis=_fmt([math.cos(direction), math.sin(direction), 0]), stiffness=_fmt(spring.stiffness),
-                          damping=_fmt(spring.damping), springref=_fmt(spring.offset))
+        joints = [("radial", "slide", "radial", [math.cos(beta), math.sin(beta), 0]),
+                  ("tangential", "slide", "tangential", [math.cos(tangent), math.sin(tangent), 0])]
+        if f"{name}_z" in self.index:  # a helical set: axial slide and tilts about the radius and the tangent
+            joints += [("z", "slide", "axial", [0, 0, part.sense]),
+                       ("tr", "hinge", "tilt_r", [math.cos(beta), math.sin(beta), 0]),
+                       ("tt", "hinge", "tilt_t", [math.cos(tangent), math.sin(tangent), 0])]
+        for axis, kind, pin, direction in joints:
+            spring = springs[f"{name}_pin_{pin}"]
+            ET.SubElement(body, "joint", name=f"{name}_{axis}", type=kind, axis=_fmt(direction),
+                          stiffness=_fmt(spring.stiffness), damping=_fmt(spring.damping), springref=_fmt(spring.offset))
         self.builder.joint(body, f"{name}_rot", "hinge", _fmt([0, 0, -part.sense * part.direction]))  # along its turn
         inertia = pset.planet.polar_inertia
+        diametral = self.system.coordinates[self.index[f"{name}_tr"]].inertia if f"{name}_tr" in self.index else \
+            inertia / 2
         ET.SubElement(body, "inertial", pos="0 0 0", mass=_fmt(pset.planet.mass),
-                      diaginertia=_fmt([inertia / 2, inertia / 2, inertia]))
+                      diaginertia=_fmt([diametral, diametral, inertia]))
         geom = part.geometry
         self._visual(body, name, gear_mesh(geom.sun_mesh.gear, geom.sun_mesh.reference_pressure_angle,
                                            pset.planet.face_width, 0.0, tooth), "0.7 0.7 0.75 1")
