@@ -171,8 +171,8 @@ def test_mujoco_refusals_of_a_helical_set():
         gearmj.run(model, "mujoco", RunOptions(phase="actual"))
     with pytest.raises(ModelError, match=r"--method: not used by the mujoco engine"):
         gearmj.run(model, "mujoco", RunOptions(method="time"))
-    with pytest.raises(ModelError, match=r"a helical set in the train system \(dof 12\) runs on the lumped engine"):
-        gearmj.run(model, "mujoco", RunOptions(dof=12))
+    with pytest.raises(ModelError, match=r"--dof 1: a helical set has six degrees of freedom per member"):
+        gearmj.run(model, "mujoco", RunOptions(dof=1))
 
 
 @pytest.mark.slow

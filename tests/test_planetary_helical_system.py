@@ -2,8 +2,10 @@
 
 Independent: the statics of the bundled two-stage train (helical set + helical pair) against the closed forms of the
 set's and the pair's torques and thrusts (ISO 21771), and two limits of its natural frequencies (beta -> 0: the
-planar system of the same set; a soft spline: the set's own modes). Consistency (labelled): the system against the
-set's own six-DOF model (matrices, mesh rows, steady state) and the sun mesh against the 12-DOF helical pair law."""
+planar system of the same set; a soft spline: the set's own modes), and MuJoCo's mean thrusts of the two-stage train
+against the same closed forms. Consistency (labelled): the system against the set's own six-DOF model (matrices, mesh
+rows, steady state), the sun mesh against the 12-DOF helical pair law, MuJoCo (compiled callback) against the lumped
+engine."""
 
 from __future__ import annotations
 
@@ -210,3 +212,59 @@ def test_unsupported_options_are_refused(tmp_path, change, message):
 def test_a_helical_set_below_dof_12_is_refused():
     with pytest.raises(ModelError, match="use solver.dof = 12"):
         compile_system(load_train(HELICAL), 6)
+
+
+def harmonic_difference(first, second, suffix: str) -> float:
+    """Largest difference of the complex mesh-order harmonics of the outputs ending in ``suffix`` (every mesh's
+    table) over the largest line of ``first``."""
+    worst, scale = 0.0, 0.0
+    for mesh, table in first.complex_harmonics.items():
+        for name, line in table.items():
+            if name.endswith(suffix) and not name.endswith("_n_m"):
+                worst = max(worst, np.abs(second.complex_harmonics[mesh][name] - line).max())
+                scale = max(scale, np.abs(line).max())
+    return worst / scale
+
+
+@pytest.mark.slow
+def test_mujoco_star_set_through_the_system_matches_the_lumped_engine(tmp_path):
+    """Consistency: the bundled set with the carrier held (ring out), stiff pins (1e6 N m/rad) and 2 N m, on MuJoCo
+    (six-DOF bodies, the compiled 12-DOF callback through the frame map) and on the lumped engine, both through the
+    system (--dof 12): mesh-order harmonics of every mesh deflection and force within 1e-5 of the largest line
+    (measured 7.4e-7 forces; MuJoCo's exact kinematics of the deflected bodies, which grows with load and tilt)."""
+    from gearmj.studies.run import RunOptions, run
+
+    path = variant(tmp_path, HELICAL, ('[planetary.stage.ring]\nfixed = true\ntorsional_stiffness = "1.890625e7 N*m/rad"',
+                                       '[planetary.stage.ring]\nshaft = "output"'),
+                   ('[planetary.stage.carrier]\nshaft = "output"',
+                    '[planetary.stage.carrier]\nfixed = true\ntorsional_stiffness = "1e7 N*m/rad"'),
+                   ('tilt_stiffness = "1e4 N*m/rad"', 'tilt_stiffness = "1e6 N*m/rad"'),
+                   ('torque = "200 N*m"', 'torque = "2 N*m"'))
+    train = load_train(path)
+    lumped, mujoco = run(train, "lumped", RunOptions(dof=12)), run(train, "mujoco", RunOptions(dof=12))
+    assert not mujoco.warnings
+    for suffix in ("_dte_m", "_n"):
+        assert harmonic_difference(lumped, mujoco, suffix) < 1e-5, suffix
+
+
+@pytest.mark.slow
+def test_mujoco_two_stage_train_holds_the_closed_form_thrusts(tmp_path):
+    """Independent: the frictionless two-stage train on MuJoCo (the set's and the pair's six-DOF bodies, the compiled
+    callback; 40 cycles from the lumped start): the mean axial forces on the sun's and the ring's bearings are the
+    thrust T_s tan(beta_b) / r_bs, those of the pair's bearings T_c tan(beta_b2) / r_b1 (ISO 21771), 1e-7 (measured
+    3.9e-9 sun, 1.3e-9 pair; MuJoCo integrates the turning carrier's exact dynamics, the lumped engine's linearised
+    frame terms are 1e-5 off). Consistency on the way: MuJoCo vs lumped harmonics 1e-3 of the largest line (measured
+    3.7e-4 deflections, 9.5e-4 forces: the linearised frame terms at a 778 rpm carrier)."""
+    from gearmj.studies.run import run
+
+    train = load_train(variant(tmp_path, TWO_STAGE, ("mu = 0.04", "mu = 0.0")))
+    mujoco, lumped = run(train, "mujoco"), run(train, "lumped")
+    thrust = closed_forms()["thrust"]
+    _, pair_thrust = pair_closed_forms(20, 3e-3, math.radians(15.0), TORQUE * (1 + 80 / Z_S))
+    out = {name: values.mean() for name, values in mujoco.outputs.items()}
+    assert abs(out["stage1_sun_fz_n"]) == pytest.approx(thrust, rel=1e-7)
+    assert out["stage1_ring_fz_n"] == pytest.approx(-out["stage1_sun_fz_n"], rel=1e-7)
+    assert abs(out["intermediate_fz_n"]) == pytest.approx(pair_thrust, rel=1e-7)
+    assert out["output_fz_n"] == pytest.approx(-out["intermediate_fz_n"], rel=1e-7)
+    for suffix in ("_dte_m", "_n"):
+        assert harmonic_difference(lumped, mujoco, suffix) < 1e-3, suffix
