@@ -166,11 +166,14 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
         from gearmj.system.helical_planetary import compile_helical_set
 
         return compile_helical_set(train, part, coordinates, stations)
+    if part.pset.helix is not None and dof == 12:
+        raise ModelError(f"planetary.{part.name}: a scene of a helical set is not part of the train system yet (its "
+                         "runs are: gearmj run --dof 12 on both engines, sweep, campbell; docs/planetary.md).")
     if part.pset.helix is not None:
         raise ModelError(f"planetary.{part.name}: a helical set is not part of the train system yet at solver.dof = "
-                         f"{dof}{' (a scene)' if dof == 12 else ''} (its members have six degrees of freedom: use "
-                         "solver.dof = 12 or --dof 12 for the lumped engine); gearmj run (both engines), compare, "
-                         "campbell, info and sweep (lumped) take it by itself (docs/planetary.md, helical sets).")
+                         f"{dof} (its members have six degrees of freedom: use solver.dof = 12 or --dof 12); gearmj "
+                         "run (both engines), compare, campbell, info and sweep (lumped) take it by itself "
+                         "(docs/planetary.md, helical sets).")
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None
