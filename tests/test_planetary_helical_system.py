@@ -268,3 +268,26 @@ def test_mujoco_two_stage_train_holds_the_closed_form_thrusts(tmp_path):
     assert out["output_fz_n"] == pytest.approx(-out["intermediate_fz_n"], rel=1e-7)
     for suffix in ("_dte_m", "_n"):
         assert harmonic_difference(lumped, mujoco, suffix) < 1e-3, suffix
+
+
+@pytest.mark.slow
+def test_held_sun_through_the_system_on_both_engines(tmp_path):
+    """Independent: the bundled set with the sun held (1e6 N m/rad), the ring driven and the carrier out, frictionless,
+    stiff pins: the sun reacts T_s = T_r z_s / z_r (70 N m) and its bearing takes the thrust T_s tan(beta_b) / r_bs,
+    the ring's the opposite, on the lumped engine through the system (1e-5: the turning frame's linearisation,
+    measured 9.9e-7) and on MuJoCo (1e-6; measured 3.5e-8 after 40 cycles: the held sun's six-DOF set, which the
+    set's own MuJoCo model does not build)."""
+    from gearmj.studies.run import RunOptions, run
+
+    path = variant(tmp_path, HELICAL, ('[planetary.stage.sun]\nshaft = "input"',
+                                       '[planetary.stage.sun]\nfixed = true\ntorsional_stiffness = "1e6 N*m/rad"'),
+                   ('[planetary.stage.ring]\nfixed = true\ntorsional_stiffness = "1.890625e7 N*m/rad"',
+                    '[planetary.stage.ring]\nshaft = "input"'),
+                   ('tilt_stiffness = "1e4 N*m/rad"', 'tilt_stiffness = "1e6 N*m/rad"'), ("mu = 0.04", "mu = 0.0"))
+    train = load_train(path)
+    thrust = closed_forms()["thrust"] * Z_S / 80
+    for engine, tolerance in (("lumped", 1e-5), ("mujoco", 1e-6)):
+        result = run(train, engine, RunOptions(dof=12))
+        sun, ring = result.outputs["stage_sun_fz_n"].mean(), result.outputs["stage_ring_fz_n"].mean()
+        assert abs(sun) == pytest.approx(thrust, rel=tolerance), engine
+        assert ring == pytest.approx(-sun, rel=tolerance), engine
