@@ -24,6 +24,11 @@ from conftest import MODELS
 from test_planetary_helical_train import ALPHA_N, BETA, HELICAL, M_N, TORQUE, Z_S, closed_forms
 
 TWO_STAGE = MODELS / "planetary_helical_two_stage.toml"
+#: the bundled set alone with the carrier held (1e7 N m/rad) and the ring out
+STAR_ALONE = (('[planetary.stage.ring]\nfixed = true\ntorsional_stiffness = "1.890625e7 N*m/rad"',
+               '[planetary.stage.ring]\nshaft = "output"'),
+              ('[planetary.stage.carrier]\nshaft = "output"',
+               '[planetary.stage.carrier]\nfixed = true\ntorsional_stiffness = "1e7 N*m/rad"'))
 
 
 def variant(tmp_path, path, *replacements, name="variant.toml"):
@@ -92,10 +97,7 @@ def test_star_set_through_the_system_is_the_six_dof_run(tmp_path):
     system holds the mass-weighted rigid rotation, the six-DOF model the carrier, as for the planar sets.)"""
     from gearmj.studies.run import RunOptions, run
 
-    path = variant(tmp_path, HELICAL, ('[planetary.stage.ring]\nfixed = true\ntorsional_stiffness = "1.890625e7 N*m/rad"',
-                                       '[planetary.stage.ring]\nshaft = "output"'),
-                   ('[planetary.stage.carrier]\nshaft = "output"',
-                    '[planetary.stage.carrier]\nfixed = true\ntorsional_stiffness = "1e7 N*m/rad"'))
+    path = variant(tmp_path, HELICAL, *STAR_ALONE)
     train = load_train(path)
     system_run, own = run(train, "lumped", RunOptions(dof=12)), run(train, "lumped", RunOptions())
     assert system_run.max_floquet_multiplier == pytest.approx(own.max_floquet_multiplier, rel=1e-12)
@@ -191,10 +193,7 @@ def test_soft_spline_gives_the_sets_own_modes(tmp_path):
     train = load_train(variant(tmp_path, TWO_STAGE, *STAR, ('torsional_stiffness = "4e5 N*m/rad"',
                                                             'torsional_stiffness = "1 N*m/rad"')))
     found = averaged_frequencies(compile_system(train))
-    star = variant(tmp_path, HELICAL, ('[planetary.stage.ring]\nfixed = true\ntorsional_stiffness = "1.890625e7 N*m/rad"',
-                                       '[planetary.stage.ring]\nshaft = "output"'),
-                   ('[planetary.stage.carrier]\nshaft = "output"',
-                    '[planetary.stage.carrier]\nfixed = true\ntorsional_stiffness = "1e7 N*m/rad"'), name="star.toml")
+    star = variant(tmp_path, HELICAL, *STAR_ALONE, name="star.toml")
     alone = averaged_frequencies(compile_system(load_train(star), 12))
     worst = max(np.min(np.abs(found - f)) / f for f in alone[alone > 10.0])
     assert worst <= 1e-6, worst
@@ -234,10 +233,7 @@ def test_mujoco_star_set_through_the_system_matches_the_lumped_engine(tmp_path):
     (measured 7.4e-7 forces; MuJoCo's exact kinematics of the deflected bodies, which grows with load and tilt)."""
     from gearmj.studies.run import RunOptions, run
 
-    path = variant(tmp_path, HELICAL, ('[planetary.stage.ring]\nfixed = true\ntorsional_stiffness = "1.890625e7 N*m/rad"',
-                                       '[planetary.stage.ring]\nshaft = "output"'),
-                   ('[planetary.stage.carrier]\nshaft = "output"',
-                    '[planetary.stage.carrier]\nfixed = true\ntorsional_stiffness = "1e7 N*m/rad"'),
+    path = variant(tmp_path, HELICAL, *STAR_ALONE,
                    ('tilt_stiffness = "1e4 N*m/rad"', 'tilt_stiffness = "1e6 N*m/rad"'),
                    ('torque = "200 N*m"', 'torque = "2 N*m"'))
     train = load_train(path)

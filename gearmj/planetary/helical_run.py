@@ -44,8 +44,8 @@ def helical_part(train):
     if not helical or train.solver.dof == 12:
         return None
     if len(train.planetary) > 1 or train.meshes:
-        raise ModelError(f"planetary.{helical[0].name}: a helical set with other stages or sets runs in the train system "
-                         f"at solver.dof = 12 (here {train.solver.dof}); set solver.dof = 12.")
+        raise ModelError(f"planetary.{helical[0].name}: a helical set with other stages or sets runs in the train "
+                         f"system at solver.dof = 12 (here {train.solver.dof}); set solver.dof = 12.")
     for member, given in helical[0].members.items():
         if given.shaft is not None and np.isfinite(given.joint_stiffness):
             raise ModelError(f"planetary.{helical[0].name}.{member}.torsional_stiffness: a helical set's members turn "

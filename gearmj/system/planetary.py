@@ -179,7 +179,8 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None
     params = _parameters(part, cycles)
     lp_index, lp_scale, hinges = _lp_map(part, params, index)
-    springs = set_springs(part, zip(bearing_labels(part), bearing_rows(params)), lp_index, lp_scale, coordinates, stations)
+    rows = zip(bearing_labels(part), bearing_rows(params))
+    springs = set_springs(part, rows, lp_index, lp_scale, coordinates, stations)
     meshes = _meshes(train, part, params, cycles, lp_index, lp_scale, hinges, size)
     _, damping, stiffness, force = time_invariant_parts(params)
     k_b, c_b, f_b = bearing_matrices(params)
