@@ -1,4 +1,5 @@
-"""MuJoCo vs the six-DOF lumped model of a helical star set: a labelled consistency check (plumbing, not physics).
+"""MuJoCo vs the six-DOF lumped model of a helical star set: a labelled consistency check (plumbing, not physics);
+the runs (``gearmj run --engine mujoco``, ``compare``) through the train system with the compiled callback.
 
 For a star set without friction (carrier held: no turning frame) the lumped model is linear; MuJoCo integrates the
 exact rigid-body motion of the deflected bodies, so the two differ by terms of the order of the deflections. With
@@ -108,13 +109,17 @@ def helical_file(held: str = "ring", planet_tilt: str | None = None, rpm: str | 
 
 
 def engine_difference(model) -> tuple[dict[str, float], object, object]:
-    """({"normal_n": ..., "_m": ...} differences (see above), lumped result, MuJoCo result)."""
-    lumped, mujoco = gearmj.run(model, "lumped"), gearmj.run(model, "mujoco")
-    assert set(mujoco.outputs) == set(lumped.outputs) and set(mujoco.harmonics) == set(lumped.harmonics)
-    ours, theirs = mujoco.complex_harmonics, lumped.complex_harmonics  # amplitudes and phases
+    """({"_n": ..., "_m": ...}: the largest difference of the complex harmonics (orders 1-5 of the first mesh) of
+    every force and of every displacement output over the largest such lumped line, lumped result, MuJoCo result),
+    both engines through the train system (dof 12; MuJoCo with the compiled callback)."""
+    from gearmj.studies.run import RunOptions
+
+    lumped, mujoco = gearmj.run(model, "lumped", RunOptions(dof=12)), gearmj.run(model, "mujoco")
+    theirs, ours = (next(iter(r.complex_harmonics.values())) for r in (lumped, mujoco))  # amplitudes and phases
+    assert set(ours) == set(theirs)
     difference = {}
-    for kind in ("normal_n", "_m"):
-        names = [name for name in theirs if name.endswith(kind)]
+    for kind in ("_n", "_m"):
+        names = [name for name in theirs if name.endswith(kind) and not name.endswith("_n_m")]
         largest = max(np.abs(theirs[name]).max() for name in names)
         difference[kind] = max(np.abs(ours[name] - theirs[name]).max() for name in names) / largest
     return difference, lumped, mujoco
@@ -123,88 +128,89 @@ def engine_difference(model) -> tuple[dict[str, float], object, object]:
 @pytest.mark.slow
 def test_mujoco_run_of_a_star_set_with_friction_matches_the_lumped_run():
     """Consistency: carrier held (no turning frame), mu = 0.04 (the rigid-rotation hold at work), planet pins of
-    1e6 N m/rad. Measured 7.7e-5 (mesh loads) and 5.3e-5 (displacements); MuJoCo is periodic after 3 periods at the
-    1e-6 test. Without the hold: 7.9e-5, 5.3e-5 (three periods hardly let the free rotation drift). Asserted < 2e-4
-    and < 1e-4, with the lumped run's (empty) warnings and Floquet multiplier."""
+    1e6 N m/rad, both engines through the train system. Measured 2.4e-5 (forces) and 8.4e-6 (displacements);
+    MuJoCo is periodic after 14 cycles at the 1e-6 test (the six-DOF model's own MuJoCo model with its Python
+    callback: 7.7e-5 and 5.3e-5). Asserted < 1e-4 and < 5e-5, with both runs' (empty) warnings."""
     difference, lumped, mujoco = engine_difference(helical_file("carrier", "1e6 N*m/rad"))
-    assert difference["normal_n"] < 2e-4 and difference["_m"] < 1e-4
+    assert difference["_n"] < 1e-4 and difference["_m"] < 5e-5
     assert mujoco.engine == "mujoco" and mujoco.warnings == lumped.warnings == []
-    assert mujoco.max_floquet_multiplier == lumped.max_floquet_multiplier and mujoco.extra["cycles_run"] < 10
+    assert mujoco.extra["compiled_callback"] and mujoco.extra["cycles_run"] < 30
 
 
 @pytest.mark.slow
 def test_mujoco_run_with_a_turning_carrier_differs_by_the_linearised_frame():
     """Consistency: the bundled set (ring held, carrier turning, mu = 0.04) with planet pins of 1e6 N m/rad.
-    Measured 9.9e-3 (mesh loads) and 4.7e-3 (displacements) at 3000 rpm, 8.4e-4 and 4.5e-4 at 1500 rpm: the
-    difference falls faster than the speed squared (11.7x, 10.4x for half the speed), the planar sets' linearised
-    frame terms (docs/planetary.md) near a resonance. Without the rigid-rotation hold it was 1.1e-2 and 1.4e-2 at
-    3000 rpm. Asserted < 2e-2 and a fall > 5x."""
+    Measured 1.3e-3 (forces) and 1.2e-3 (displacements) at 3000 rpm, 1.7e-4 and 4.4e-5 at 1500 rpm: the
+    difference falls faster than the speed squared (7.4x, 27x for half the speed), the planar sets' linearised
+    frame terms (docs/planetary.md) near a resonance (the six-DOF model's own MuJoCo model: 9.9e-3 and 4.7e-3).
+    Asserted < 5e-3 and a fall > 5x."""
     fast = engine_difference(helical_file(planet_tilt="1e6 N*m/rad"))[0]
     slow = engine_difference(helical_file(planet_tilt="1e6 N*m/rad", rpm="1500 rpm"))[0]
-    assert max(fast.values()) < 2e-2
+    assert max(fast.values()) < 5e-3
     assert all(slow[kind] < fast[kind] / 5 for kind in fast)
 
 
 @pytest.mark.slow
 def test_mujoco_run_of_the_bundled_file_on_the_command_line(capsys):
     """The bundled file (planet pins of 1e4 N m/rad: a 3.4 mrad mean planet tilt): ``gearmj run --engine mujoco``
-    prints the harmonics table; three periods are too few for the 1e-6 steady-state test, which is said. (The full
-    run takes 23 periods; its harmonics differ from the lumped run's by 6.9e-3 (mesh loads) and 6.8e-3
-    (displacements): the turning frame's linearised terms and MuJoCo's exact kinematics of the tilted planets; with
-    the carrier held and mu = 0 (amplitudes only) 1.7e-3 at pins of 1e4 N m/rad, 2.1e-5 at 2 N m instead of 200
-    N m and 3.5e-5 at pins of 1e6 N m/rad.)"""
+    (the train system at dof 12, the compiled callback) prints the harmonics table; three cycles are too few for the
+    1e-6 steady-state test, which is said."""
     from gearmj.cli import main
 
     assert main(["run", str(HELICAL), "--engine", "mujoco", "--cycles", "3"]) == 0
     captured = capsys.readouterr()
-    assert "engine mujoco" in captured.out and "stage_ring_planet1_normal_n" in captured.out
+    assert "engine mujoco, 12 DOF" in captured.out and "stage_ring_planet1_dte_m" in captured.out
     assert "MuJoCo run: no steady state within 3 mesh cycles" in captured.out + captured.err
 
 
 def test_mujoco_refusals_of_a_helical_set():
-    """One sentence each, before anything is built: another mesh phase, the viewer, a lumped option."""
+    """One sentence each, before anything is built: another mesh phase, a lumped option, a torsional model."""
     from gearmj.errors import ModelError
     from gearmj.studies.run import RunOptions
 
     model = gearmj.load(HELICAL)
-    with pytest.raises(ModelError, match=r"planetary.stage: a helical set runs on MuJoCo at the nominal mesh phase"):
+    with pytest.raises(ModelError, match=r"phase = 'actual' is not available with a planetary set"):
         gearmj.run(model, "mujoco", RunOptions(phase="actual"))
     with pytest.raises(ModelError, match=r"--method: not used by the mujoco engine"):
         gearmj.run(model, "mujoco", RunOptions(method="time"))
-    with pytest.raises(ModelError, match=r"--dof 1: a helical set has six degrees of freedom per member"):
+    with pytest.raises(ModelError, match=r"--dof 1: the MuJoCo engine models the shafts on their bearings"):
         gearmj.run(model, "mujoco", RunOptions(dof=1))
 
 
 @pytest.mark.slow
 def test_compare_of_a_helical_star_set():
-    """Consistency: ``gearmj.compare`` runs both engines' six-DOF models (carrier held, pins of 1e6 N m/rad, mu =
-    0.04) and compares every output of the set but the normal loads. Measured (amplitudes, relative to the output's
-    largest line) 5.0e-7 on the sun mesh's compression, 2.7e-6 on the ring mesh's, 2.1e-5 on the pin's axial force;
-    asserted < 5e-6, < 2e-5, < 1e-4, with the planetary note."""
+    """Consistency: ``gearmj.compare`` runs both engines through the train system (dof 12; carrier held, pins of
+    1e6 N m/rad, mu = 0.04) and compares every output at every mesh's orders. Measured (amplitudes, relative to the
+    output's largest line; at the first sun mesh's orders) 6.3e-8 on the sun mesh's compression, 1.1e-7 on the
+    ring mesh's, 2.0e-5 on the pin's axial force (the six-DOF model's own MuJoCo model: 5.0e-7, 2.7e-6, 2.1e-5);
+    asserted < 1e-6, < 1e-6, < 1e-4, with the planetary note."""
     result = gearmj.compare(helical_file("carrier", "1e6 N*m/rad"))
-    lines = result.summary["per_output"]
-    assert lines["stage_sun_planet1_m"]["relative_difference"] < 5e-6
-    assert lines["stage_ring_planet1_m"]["relative_difference"] < 2e-5
+    lines = {name.split("/", 1)[1]: line for name, line in result.summary["per_output"].items()
+             if name.startswith("stage_sun_planet1/")}
+    assert lines["stage_sun_planet1_m"]["relative_difference"] < 1e-6
+    assert lines["stage_ring_planet1_m"]["relative_difference"] < 1e-6
     assert lines["stage_planet1_pin_fz_n"]["relative_difference"] < 1e-4
-    assert "stage_sun_planet1_normal_n" not in lines and "planetary set" in result.summary["note"]
+    assert "planetary set" in result.summary["note"]
 
 
 @pytest.mark.slow
 def test_mujoco_run_holds_the_mean_thrust_and_parkers_rule():
-    """Independent (closed form and theory), on the MuJoCo run of the bundled set without friction: the cycle mean
-    of the sun's axial bearing force is T tan(beta_b) / r_bs and the ring's its opposite (periodic axial momentum;
-    measured 8.0e-8 and 4.6e-8: MuJoCo's exact frame dynamics lack the lumped model's linearised 5.7e-6), and the
-    in-phase teeth cancel every in-plane bearing force and tilting moment of the central members (Parker's rule in
-    three dimensions; measured 9e-12 of the sun's axial harmonic, which MuJoCo's nonlinear kinematics could break).
-    Asserted 1e-6 and 1e-9."""
+    """Independent (closed form and theory), on the MuJoCo run of the bundled set without friction (the train system,
+    the compiled callback): the cycle mean of the sun's axial bearing force is T tan(beta_b) / r_bs and the ring's its
+    opposite (periodic axial momentum; measured 1.2e-9 and 8.0e-10: MuJoCo's exact frame dynamics lack the lumped
+    model's linearised 5.7e-6; the six-DOF model's own MuJoCo model: 8.0e-8, 4.6e-8), and the in-phase teeth cancel
+    every in-plane bearing force and tilting moment of the central members (Parker's rule in three dimensions;
+    measured 1.1e-11 of the sun's axial harmonic, which MuJoCo's nonlinear kinematics could break). Asserted 1e-6 and
+    1e-9."""
     from gearmj.model.loader import load_train
 
     result = gearmj.run(load_train(HELICAL, ["friction.mu=0.0"]), "mujoco")
     thrust = closed_forms()["thrust"]
     assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=1e-6)
     assert result.outputs["stage_ring_fz_n"].mean() == pytest.approx(-thrust, rel=1e-6)
-    axial = np.abs(result.harmonics["stage_sun_fz_n"]).max()
-    in_plane = [name for name in result.harmonics if name.rsplit("_", 2)[-2] in ("fx", "fy", "mx", "my")
+    harmonics = result.harmonics["stage_sun_planet1"]  # at the first sun mesh's orders
+    axial = np.abs(harmonics["stage_sun_fz_n"]).max()
+    in_plane = [name for name in harmonics if name.rsplit("_", 2)[-2] in ("fx", "fy", "mx", "my")
                 and name.split("_")[1] in ("sun", "ring", "carrier")]
     assert len(in_plane) == 12 and not result.warnings
-    assert max(np.abs(result.harmonics[name]).max() for name in in_plane) < 1e-9 * axial
+    assert max(np.abs(harmonics[name]).max() for name in in_plane) < 1e-9 * axial

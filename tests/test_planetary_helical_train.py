@@ -83,11 +83,7 @@ def test_inconsistent_helical_files_are_refused(setting, message):
 
 
 def test_what_a_helical_set_does_not_run_is_refused(capsys, tmp_path):
-    """MuJoCo with a held sun and every analysis that compiles the train system are refused with one sentence,
-    exit 2."""
-    assert main(["run", str(arrangement(tmp_path, "sun")), "--engine", "mujoco"]) == 2
-    assert "planetary.stage.sun.fixed = true: the MuJoCo helical set holds the ring or the carrier" in \
-        capsys.readouterr().err
+    """A scene and time integration are refused with one sentence, exit 2."""
     assert main(["scene", str(HELICAL), "-o", str(tmp_path / "scene.xml")]) == 2
     assert "is not part of the train system yet" in capsys.readouterr().err
     with pytest.raises(ModelError, match="leave out --method"):

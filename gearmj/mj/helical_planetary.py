@@ -1,8 +1,8 @@
 """MuJoCo model of a helical planetary set (ring or carrier held): six-DOF bodies and the contact-line mesh law.
 
-The MuJoCo engine of a helical set (``gearmj run --engine mujoco``, :mod:`gearmj.mj.helical_run`) and a consistency
-check of the six-DOF lumped model (:mod:`gearmj.planetary.helical_system`). Bodies: the sun, the ring and the
-carrier, each on three world slides, two tilting hinges (x, y) and its spin hinge (z, last, so the tilt axes stay in
+A consistency check of the six-DOF lumped model (:mod:`gearmj.planetary.helical_system`) with a Python callback
+(``gearmj run --engine mujoco`` takes the set through the train system instead: :mod:`gearmj.mj.planetary`, the
+compiled callback). Bodies: the sun, the ring and the carrier, each on three world slides, two tilting hinges (x, y) and its spin hinge (z, last, so the tilt axes stay in
 the housing frame); every planet a child body of the carrier at its pin, rotated by psi_n, on slides along its
 radius, tangent and axis, tilting hinges about the radius and the tangent and its spin hinge. Every bearing and pin
 is a joint spring and damper with the lumped model's values (a pin's joint coordinates are exactly the pin

@@ -12,11 +12,11 @@ set's own Lin & Parker coordinates are the train's.
 Outputs, prefixed ``<set>_``: the system's (:mod:`gearmj.planetary.helical_system`: coordinates, bearing forces and
 tilting moments, pin axial forces and couples, mesh compressions) and each mesh's total normal load
 ``<set>_sun_planet<n>_normal_n`` / ``<set>_ring_planet<n>_normal_n``; harmonics at the carrier-frame mesh orders
-(:func:`helical_result`, which the MuJoCo run of :mod:`gearmj.studies.helical_mujoco` shares). Everything else is
-refused with one sentence: MuJoCo with a held sun, another mesh phase or the viewer, other stages or several sets,
-time integration, a motor drive, and (by :func:`gearmj.system.planetary.compile_set`) every analysis that compiles
-the train system (``gearmj campbell`` and ``gearmj sweep`` have their own paths:
-:mod:`gearmj.planetary.helical_campbell`, :mod:`gearmj.planetary.helical_sweep`).
+(:func:`helical_result`). MuJoCo and ``gearmj compare`` take the set through the train system at dof 12
+(:mod:`gearmj.system.helical_planetary`: six-DOF bodies, the compiled callback), as ``gearmj run --dof 12`` does on
+the lumped engine. Everything else is refused with one sentence: other stages or several sets below dof 12, time
+integration, a motor drive, and (by :func:`gearmj.system.planetary.compile_set`) a scene (``gearmj campbell`` and
+``gearmj sweep`` have their own paths: :mod:`gearmj.planetary.helical_campbell`, :mod:`gearmj.planetary.helical_sweep`).
 """
 
 from __future__ import annotations
@@ -54,15 +54,9 @@ def helical_part(train):
 
 
 def check_options(part, engine: str, options) -> None:
-    """The run options a helical set takes: shooting on the lumped engine, MuJoCo from the ring or carrier held, the
-    torque drive and six DOF (one sentence each)."""
+    """The run options a helical set takes on the lumped engine: shooting, the torque drive and six DOF (one sentence
+    each)."""
     prefix = f"planetary.{part.name}"
-    if engine == "mujoco" and part.pset.operating.fixed == "sun":
-        raise ModelError(f"{prefix}.sun.fixed = true: the MuJoCo helical set holds the ring or the carrier (a held sun "
-                         "is not built); use --engine lumped.")
-    if engine == "mujoco" and (options.phase != "nominal" or options.view):
-        raise ModelError(f"{prefix}: a helical set runs on MuJoCo at the nominal mesh phase, headless; leave out "
-                         "--phase and --view.")
     if engine == "lumped" and options.method not in (None, "shooting"):
         raise ModelError(f"{prefix}: a helical set is shot to its periodic steady state by its six-DOF model; leave "
                          "out --method (shooting only).")
@@ -99,15 +93,15 @@ def helical_setup(train, engine: str, options, helical: HelicalSet | None = None
 
 
 def helical_result(run: HelicalRun, engine: str, time: np.ndarray, q: np.ndarray, rate: np.ndarray, periods: int,
-                   orders: int, multiplier: float | None, extra: dict, notes: list[str] = ()) -> RunResult:
-    """The run result of either engine from ``periods`` whole periods of reduced coordinates (q, q') at ``time``:
-    every output, the mesh-order harmonics and the assumption warnings (``notes`` first)."""
+                   orders: int, multiplier: float | None, extra: dict) -> RunResult:
+    """The run result from ``periods`` whole periods of reduced coordinates (q, q') at ``time``: every output, the
+    mesh-order harmonics and the assumption warnings."""
     system, prefix = run.ltv.system, f"{run.part.name}_"
     outputs = {prefix + name: system.output(name, q, rate) for name in system.outputs}
     outputs |= {f"{prefix}{name}_normal_n": values for name, values in run.ltv.mesh_loads(time, q).items()}
     spectra = mesh_harmonics(time, outputs, [(f"{prefix}sun_planet1", system.period, 1)], periods, orders,
                              run.steps)
-    warnings = list(notes) + assumption_warnings(outputs, multiplier, run.h, run.f_max)
+    warnings = assumption_warnings(outputs, multiplier, run.h, run.f_max)
     extra = {"steps_per_cycle": run.steps, "integrator": "rk4",
              "model": "six-DOF helical planetary set (Eritenel & Parker 2009; docs/planetary.md)",
              "natural_frequencies_hz": averaged_frequencies(system).tolist()} | extra
@@ -131,8 +125,8 @@ def run_helical_set(train, engine: str, options, helical: HelicalSet | None = No
     """The steady-state run of the helical set of ``train`` on the lumped engine (module doc); ``helical`` as for
     :func:`helical_setup`."""
     if engine != "lumped":
-        raise ModelError(f"engine = {engine!r}: this is the lumped run of a helical set (MuJoCo: "
-                         "gearmj.studies.helical_mujoco).")
+        raise ModelError(f"engine = {engine!r}: this is the lumped run of a helical set (MuJoCo takes it through "
+                         "the train system: gearmj.studies.run.run).")
     run = helical_setup(train, engine, options, helical)
     steady = periodic_steady_state(run.ltv.system, run.steps)
     trajectory = steady.trajectory

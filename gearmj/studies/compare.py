@@ -50,18 +50,18 @@ def history_difference(mj: RunResult, lumped: RunResult, name: str, floor: float
     return float(np.abs(record - reference).max() / scale)
 
 
-def compare_results(mj: RunResult, lumped: RunResult, orders: int, outputs: list[str] | None = None) -> dict:
+def compare_results(mj: RunResult, lumped: RunResult, orders: int) -> dict:
     """The ``gearmj compare`` JSON: per output (a train: per output and mesh, ``"<mesh>/<output>"``) the first
     ``orders`` amplitudes of both engines and their relative difference, the time-history difference, and the
     maximum over outputs. Differences are relative to the largest line of that output's spectrum over all meshes
     and at least :data:`NEGLIGIBLE` of the largest line of any output of the same unit; time-history differences
     to the output's peak-to-peak and at least :data:`NEGLIGIBLE` of the largest peak-to-peak of the same unit (an
     output that vanishes by symmetry, e.g. a planetary ring's bearing force cancelled by the mesh phasing, would
-    otherwise divide its round-off difference by its own round-off). ``outputs``: the outputs compared (default: a
-    pair's :data:`OUTPUTS`, a train's all)."""
+    otherwise divide its round-off difference by its own round-off). The outputs compared: a pair's :data:`OUTPUTS`,
+    a train's all."""
     meshes_mj, meshes_lumped = mj.mesh_harmonics(), lumped.mesh_harmonics()
     single = len(meshes_lumped) == 1
-    names = [n for n in (outputs or (OUTPUTS if single else next(iter(meshes_lumped.values()))))
+    names = [n for n in (OUTPUTS if single else next(iter(meshes_lumped.values())))
              if all(n in table for table in (*meshes_lumped.values(), *meshes_mj.values()))
              and "normal_" not in n and "friction_" not in n]
     scale = {n: max(float(np.abs(table[n][:orders]).max()) for table in meshes_lumped.values()) for n in names}
@@ -145,10 +145,9 @@ def compare(model: GearPair | GearTrain, options: RunOptions | None = None, orde
     from gearmj.system import compile_system
 
     options = RunOptions() if options is None else options
-    helical = helical_comparison(model, options, orders)
-    if helical is not None:
-        return helical
     train = as_train(model).with_solver(dof=options.dof)
+    if options.dof is None and any(part.pset.helix is not None for part in train.planetary.values()):
+        train = train.with_solver(dof=12)  # a helical set: the six-DOF members of the train system
     system = compile_system(train, options.dof)
     mj = run_on_mujoco(train, options, system=system)
     lumped = run_lumped(train, mj.dof, "shooting", steps_per_cycle=mj.extra["steps_per_cycle"], system=system)
@@ -158,22 +157,6 @@ def compare(model: GearPair | GearTrain, options: RunOptions | None = None, orde
     payload["warnings"] = list(mj.warnings)
     if any("carrier" in part.hinges for part in system.planetary):
         payload["note"] = PLANETARY_NOTE
-    return CompareResult(payload, mj, lumped)
-
-
-def helical_comparison(model: GearPair | GearTrain, options: RunOptions, orders: int) -> CompareResult | None:
-    """:func:`compare` of a train that is one helical planetary set (its own six-DOF runs on both engines,
-    :mod:`gearmj.studies.helical_mujoco`), None for any other model."""
-    from gearmj.planetary.helical_run import helical_part
-    from gearmj.studies.run import run
-
-    if isinstance(model, GearPair) or not model.planetary or helical_part(model) is None:
-        return None
-    mj = run(model, "mujoco", options)
-    lumped = run(model, "lumped", RunOptions(steps_per_cycle=mj.extra["steps_per_cycle"],
-                                             harmonics=options.harmonics))
-    payload = compare_results(mj, lumped, orders, list(lumped.harmonics))
-    payload |= {"warnings": list(mj.warnings), "note": PLANETARY_NOTE}
     return CompareResult(payload, mj, lumped)
 
 

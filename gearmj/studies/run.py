@@ -97,12 +97,9 @@ def run(model: GearPair | GearTrain, engine: str | None = None, options: RunOpti
     if train.planetary and (options.dof or train.solver.dof) != 12:  # a helical set by itself (docs/planetary.md)
         from gearmj.planetary.helical_run import helical_part, run_helical_set
 
-        if helical_part(train) is not None and engine == "mujoco":
-            from gearmj.studies.helical_mujoco import run_helical_on_mujoco
-
-            refuse(options.unused_by(engine), "the mujoco engine")
-            return run_helical_on_mujoco(train, options)
-        if helical_part(train) is not None:
+        if helical_part(train) is not None and engine == "mujoco":  # MuJoCo: the train system's six-DOF set and
+            train = train.with_solver(dof=options.dof or 12)       # its compiled callback (gearmj.system)
+        elif helical_part(train) is not None:
             return run_helical_set(train, engine, options)
     if options.drive not in DRIVES:
         raise ModelError(f"drive = {options.drive!r} is not one of {', '.join(DRIVES)}.")
