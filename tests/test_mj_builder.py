@@ -21,8 +21,10 @@ from gearmj.system import compile_system
 
 from conftest import MODELS, ROOT
 
-#: every bundled model with a train system (a helical planetary set has none yet: docs/planetary.md, helical sets)
-MODEL_FILES = sorted(p for p in MODELS.glob("*.toml") if not p.stem.startswith("planetary_helical"))
+#: every bundled model with a train system (a helical planetary set has one at dof 12 only: docs/planetary.md)
+MODEL_FILES = sorted(p for p in MODELS.glob("*.toml") if p.stem != "planetary_helical")
+#: bundled models without a committed scene (a scene of a helical set is refused)
+NO_SCENE = ("planetary_helical_two_stage",)
 
 
 @pytest.fixture(scope="module", params=MODEL_FILES, ids=lambda p: p.stem)
@@ -58,6 +60,8 @@ def test_every_bundled_model_compiles_with_the_system_inertias_and_the_nominal_k
 
 def test_committed_scene_is_current_and_loads_with_plain_mujoco(system, tmp_path):
     system, path = system
+    if path.stem in NO_SCENE:
+        pytest.skip("a scene of a helical planetary set is refused (docs/planetary.md)")
     scene = ROOT / "scenes" / f"{path.stem}.xml"
     if not scene.exists():
         pytest.fail(f"scene {scene.name} is missing: run gearmj scene {path} -o {scene}")

@@ -188,7 +188,7 @@ def test_soft_spline_gives_the_sets_own_modes(tmp_path):
     """Independent limit: in the star variant of the two-stage train (carrier held, the ring driving the pair through
     its spline) a soft spline (1 N m/rad) splits the train into the set alone (its ring free) and the pair stage:
     every natural frequency of the bundled set alone in the same star arrangement (ring on an unloaded shaft) above
-    10 Hz is one of the train's (1e-6; measured 2e-8). (With the ring held and the carrier turning the two differ by
+    10 Hz is one of the train's (1e-6; measured 8.0e-8). (With the ring held and the carrier turning the two differ by
     up to 3.7e-4: the frame's gyroscopic terms seen through the mass-weighted rigid rotation of the whole train.)"""
     train = load_train(variant(tmp_path, TWO_STAGE, *STAR, ('torsional_stiffness = "4e5 N*m/rad"',
                                                             'torsional_stiffness = "1 N*m/rad"')))
