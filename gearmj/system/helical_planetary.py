@@ -54,7 +54,7 @@ from gearmj.planetary.meshes import ring_effective_mass, ring_view
 from gearmj.planetary.phasing import mesh_lags
 from gearmj.system.model import Coordinate, Spring, SystemMesh
 from gearmj.system.planetary import (bearing_labels, hinge_name, member_sense, mesh_selection_rows, planet_speed,
-                                     relative_rows, set_springs, to_system)
+                                     relative_rows, set_springs, support_force, to_system)
 
 #: the axes of the out-of-plane springs of :func:`out_of_plane_rows`: per central member, then per planet pin
 CENTRAL_OUT = ("z", "tx", "ty")
@@ -244,8 +244,9 @@ def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale,
 def _outputs(record: SystemHelicalPlanetary, params, springs: list[Spring], size: int) -> dict:
     """The set's outputs (SI, carrier frame; the names of :mod:`gearmj.planetary.helical_system` prefixed by the
     set): each planet's tilts ``<set>_planet<n>_tr_rad`` / ``_tt_rad`` and radial motion ``_radial_m``, the support
-    force and tilting moments on every central member ``<set>_<member>_fx_n`` ... ``_my_nm`` (-(k row + c row'),
-    the supports of the turning frame without their circulation, as the six-DOF model writes them), each pin's forces
+    force and tilting moments on every central member ``<set>_<member>_fx_n`` ... ``_my_nm`` (-(k row + c row'); in
+    x and y with the housing damper on the absolute velocity as the planar set's,
+    :func:`gearmj.system.planetary.support_force`, which the six-DOF model's own run leaves out), each pin's forces
     and couples on its planet ``<set>_planet<n>_pin_fr_n`` / ``_ft_n`` / ``_fz_n`` / ``_mr_nm`` / ``_mt_nm``, the held
     member's reaction torque ``<set>_<member>_torque_n_m`` and each mesh's compression at its zone centre
     ``<set>_sun_planet<n>_m`` / ``<set>_ring_planet<n>_m`` (the coordinates x, y, z, tx, ty of the members and the
@@ -261,7 +262,9 @@ def _outputs(record: SystemHelicalPlanetary, params, springs: list[Spring], size
              "tangential": "pin_ft_n", "axial": "pin_fz_n", "tilt_r": "pin_mr_nm", "tilt_t": "pin_mt_nm",
              "": "torque_n_m"}
     for spring in springs:
-        if spring.kind in ("support", "pin", "hold"):
+        if spring.kind == "support" and spring.axis in ("x", "y"):
+            outputs[f"{spring.part}_{names[spring.axis]}"] = support_force(spring, springs, record.carrier_speed, size)
+        elif spring.kind in ("support", "pin", "hold"):
             row = spring.row(size)
             outputs[f"{spring.part}_{names[spring.axis]}"] = (-spring.stiffness * row, -spring.damping * row)
     for n in range(record.part.planets):

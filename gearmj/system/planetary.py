@@ -360,8 +360,16 @@ def set_outputs(sets, coordinates: list[Coordinate], springs: list[Spring]) -> d
             elif spring.kind == "hold":
                 outputs[f"{spring.part}_torque_n_m"] = (-spring.stiffness * row, -spring.damping * row)
             elif spring.kind == "support":
-                other = next(s for s in own if s.kind == "support" and s.part == spring.part and s is not spring)
-                turn = -1.0 if spring.axis == "x" else 1.0   # (J x)_x = -y, (J x)_y = x
-                outputs[f"{spring.part}_f{spring.axis}_n"] = (-spring.stiffness * row - turn * omega * spring.damping
-                                                              * other.row(size), -spring.damping * row)
+                outputs[f"{spring.part}_f{spring.axis}_n"] = support_force(spring, own, omega, size)
     return outputs
+
+
+def support_force(spring: Spring, springs: list[Spring], omega: float, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """(a, b) of the housing bearing's force on its member along ``spring.axis`` (x or y of the frame turning at
+    ``omega``): -(k row + c row') and the damper acting on the absolute velocity, -c omega (J x) (:func:`gearmj.
+    planetary.lumped.housing_circulation`; (J x)_x = -y, (J x)_y = x)."""
+    twin = {"x": "y", "y": "x"}[spring.axis]
+    other = next(s for s in springs if s.kind == "support" and s.part == spring.part and s.axis == twin)
+    turn = -1.0 if spring.axis == "x" else 1.0
+    row = spring.row(size)
+    return -spring.stiffness * row - turn * omega * spring.damping * other.row(size), -spring.damping * row
