@@ -173,7 +173,7 @@ def test_mujoco_refusals_of_a_helical_set():
         gearmj.run(model, "mujoco", RunOptions(phase="actual"))
     with pytest.raises(ModelError, match=r"--method: not used by the mujoco engine"):
         gearmj.run(model, "mujoco", RunOptions(method="time"))
-    with pytest.raises(ModelError, match=r"--dof 1: the MuJoCo engine models the shafts on their bearings"):
+    with pytest.raises(ModelError, match=r"--dof 1: planetary.stage is a helical set"):
         gearmj.run(model, "mujoco", RunOptions(dof=1))
 
 

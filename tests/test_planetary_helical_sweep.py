@@ -1,9 +1,10 @@
-"""Steady-state sweeps of a helical planetary set (gearmj.planetary.helical_sweep) on the bundled planetary_helical.
+"""Steady-state sweeps of a helical planetary set (the train system at dof 12, shot at every value: the ordinary
+train sweep of gearmj.lumped.sweep) on the bundled planetary_helical.
 
 Independent: the torque sweep's mean sun thrust against T tan(beta_b) / r_bs (ISO 21771 closed form) and its
 linearity in T; the speed sweep's resonance peak against the natural frequency of the Campbell diagram (the modal
 analysis of the time-averaged set, not the forced solver). Consistency: a sweep value against ``gearmj run`` of the
-file at that speed (the shared, speed-scaled set against a set built at that speed).
+file at that speed (the sweep's shared stiffness analysis against a set built at that speed).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import pytest
 import gearmj
 from gearmj.cli import main
 from gearmj.errors import ModelError
-from gearmj.planetary.helical_campbell import helical_campbell
+from gearmj.studies.campbell import campbell_result
 from gearmj.studies.steady_sweep import SweepOptions
 
 from test_planetary_helical_train import HELICAL, closed_forms
@@ -27,10 +28,10 @@ MESH_ORDER = 28 * 80 / 108
 
 
 @pytest.mark.parametrize("options, message", [
-    (SweepOptions(method="hbm"), "--method hbm is not available"),
-    (SweepOptions(dof=12), "--dof 12: leave --dof out"),
+    (SweepOptions(method="hbm"), "--method hbm: the helical planetary set 'stage' is swept by shooting"),
+    (SweepOptions(dof=6), "--dof 6: planetary.stage is a helical set"),
     (SweepOptions(jobs=2), "runs in this process"),
-    (SweepOptions(direction="up"), "leave out --cycles and --direction"),
+    (SweepOptions(direction="up"), "a sweep up and down follows the periodic orbits"),
 ])
 def test_what_a_helical_sweep_does_not_take_is_refused(options, message):
     with pytest.raises(ModelError, match=message):
@@ -39,17 +40,20 @@ def test_what_a_helical_sweep_does_not_take_is_refused(options, message):
 
 @pytest.mark.slow
 def test_a_speed_sweep_value_is_the_run_at_that_speed(capsys):
-    """Consistency: ``gearmj sweep --json`` at 2500 and 3000 rpm (the set built once and its speeds scaled) equals
-    ``gearmj run`` of the file with drive.speed set there (the set built at that speed), to round-off."""
+    """Consistency: ``gearmj sweep --json`` at 2500 and 3000 rpm (the mesh stiffness analysis shared) equals
+    ``gearmj run`` of the file with drive.speed set there (the set built at that speed), to round-off; the sweep
+    shoots (``auto`` picks shooting for a helical set)."""
     assert main(["sweep", str(HELICAL), "--speed", "2500:3000:2 rpm", "--harmonics", "4", "--json"]) == 0
     swept = json.loads(capsys.readouterr().out)
+    assert swept["method"] == "shooting"
     for j, speed in enumerate(("2500 rpm", "3000 rpm")):
         run = gearmj.run(gearmj.load(HELICAL, **{"drive.speed": speed}), "lumped")
         assert swept["max_floquet_multiplier"][j] == pytest.approx(run.max_floquet_multiplier, rel=1e-12)
+        table, swept_table = run.harmonics["stage_sun_planet1"], swept["harmonics"]["stage_sun_planet1"]
         for unit in ("_n", "_m", "_rad"):
-            names = [n for n in run.harmonics if n.endswith(unit)]
-            scale = max(np.max(run.harmonics[n][:4]) for n in names)
-            error = max(np.max(np.abs(np.array(swept["harmonics"][n][j]) - run.harmonics[n][:4])) for n in names)
+            names = [n for n in table if n.endswith(unit)]
+            scale = max(np.max(table[n][:4]) for n in names)
+            error = max(np.max(np.abs(np.array(swept_table[n][j]) - table[n][:4])) for n in names)
             assert error < 1e-9 * scale, (speed, unit, error / scale)
             assert max(abs(swept["means"][n][j] - np.mean(run.outputs[n])) for n in names) < 1e-9 * max(
                 abs(np.mean(run.outputs[n])) for n in names)
@@ -57,15 +61,21 @@ def test_a_speed_sweep_value_is_the_run_at_that_speed(capsys):
 
 @pytest.mark.slow
 def test_torque_sweep_mean_thrust_is_t_tan_beta_b_over_r_bs():
-    """Independent: frictionless, the mean sun thrust is T tan(beta_b) / r_bs at every torque (measured -4.9e-6, the
-    turning frame's known linearisation; linear in T to 1e-12), the ring's opposite."""
+    """Independent: frictionless, the mean sun thrust is T tan(beta_b) / r_bs at every torque (measured -1.3e-6, the
+    turning frame's known linearisation; the six-DOF model's own sweep, retired: -4.9e-6), the
+    ring's opposite (-3.5e-6); the mean normal load of every sun mesh is T / (N r_bs cos beta_b) (the mean torque
+    balance; measured 1.3e-6). Linear in T to 2e-8: the stiffness analyses are those of each load, which only the
+    frame's 1e-6 sees."""
     model = gearmj.load(HELICAL, **{"friction.mu": 0.0})
     sweep = gearmj.sweep(model, "torque", ["100 N*m", "400 N*m"])
     expected = closed_forms()["thrust"] * sweep.values / 200.0
     thrust = sweep.means["stage_sun_fz_n"]
     assert np.max(np.abs(thrust / expected - 1)) < 1e-5
-    assert thrust[1] / thrust[0] == pytest.approx(4.0, rel=1e-9)
-    assert np.max(np.abs(sweep.means["stage_ring_fz_n"] / expected + 1)) < 3e-5
+    assert thrust[1] / thrust[0] == pytest.approx(4.0, rel=1e-7)
+    assert np.max(np.abs(sweep.means["stage_ring_fz_n"] / expected + 1)) < 1e-5
+    normal = expected / (4 * math.sin(closed_forms()["beta_b"]))   # T tan(beta_b) / r_bs = N W sin(beta_b)
+    for n in range(1, 5):
+        assert np.max(np.abs(sweep.means[f"stage_sun_planet{n}_normal_n"] / normal - 1)) < 1e-5
     frame = sweep.to_dataframe()  # the means are columns with their units
     assert np.array_equal(frame["stage_sun_fz_n_mean"], thrust) and frame.attrs["units"]["stage_sun_fz_n_mean"] == "N"
 
@@ -79,12 +89,12 @@ def test_speed_sweep_peaks_where_the_mesh_frequency_meets_a_natural_frequency():
     model = gearmj.load(HELICAL, **{"damping.mesh_ratio": 0.005, "damping.bearing_ratio": 0.005})
     rpm = np.arange(4820.0, 4891.0, 5.0)
     sweep = gearmj.sweep(model, "speed", [f"{v} rpm" for v in rpm], SweepOptions(harmonics=1, steps_per_cycle=192))
-    peak = int(np.argmax(sweep.harmonics["stage_sun_fz_n"][:, 0]))
+    peak = int(np.argmax(sweep.harmonics["stage_sun_planet1"]["stage_sun_fz_n"][:, 0]))
     assert 0 < peak < len(rpm) - 1  # a peak inside the range, not an edge
     f_mesh = rpm[peak] / 60.0 * MESH_ORDER
-    diagram, _ = helical_campbell(model, np.array([rpm[peak] - 1.0, rpm[peak]]) * math.pi / 30, 1)
+    diagram = campbell_result(model, np.array([rpm[peak] - 1.0, rpm[peak]]) * math.pi / 30, 1).diagram
     nearest = np.min(np.abs(diagram.natural_frequencies_hz[-1] - f_mesh))
     resolution = 5.0 / 60.0 * MESH_ORDER
     assert nearest < 1.5 * resolution, (f_mesh, nearest)
-    crossing = helical_campbell(model, np.array([4700.0, 5000.0]) * math.pi / 30, 1)[0].crossings
+    crossing = campbell_result(model, np.array([4700.0, 5000.0]) * math.pi / 30, 1).diagram.crossings
     assert min(abs(c.speed_rpm - rpm[peak]) for c in crossing) < 1.5 * 5.0

@@ -134,7 +134,9 @@ def test_two_stage_statics_against_the_closed_forms(tmp_path, held, tolerance):
     times z_2 / z_1 and its bearings take that torque's thrust tan(beta_b2) / r_b1 (ISO 21771). Star set: 1e-9. With
     the carrier turning the linearised frame terms (the planets' centripetal softening m_p Omega_c^2 on their static
     tangential deflections) put the loads off the rigid rotation's balance by 1e-5 (measured 2.6e-5 at most, as the
-    six-DOF model's run: 1.3e-5): 1e-4."""
+    six-DOF model's run: 1.3e-5): 1e-4. The total normal load of every set mesh (the ``_normal_n`` rows at the table
+    samples, averaged) is the mesh's torque over r_b cos(beta_b): T_s / (N r_bs cos beta_b) on every sun and ring
+    mesh (the planet's moment balance; r_br / r_bs = z_r / z_s)."""
     changes = [("mu = 0.04", "mu = 0.0")] + (list(STAR) if held == "carrier" else [])
     system = compile_system(load_train(variant(tmp_path, TWO_STAGE, *changes)))
     q = static_state(system).q
@@ -151,6 +153,12 @@ def test_two_stage_statics_against_the_closed_forms(tmp_path, held, tolerance):
         else:
             expected, at = output * 57 / 20, "g2_rot"
         assert abs(loads[hinge[at]]) == pytest.approx(expected, rel=tolerance), mesh.name
+    beta_b = closed_forms()["beta_b"]
+    normal = TORQUE / (planets * pair_closed_forms(Z_S, M_N, BETA, TORQUE)[0] * math.cos(beta_b))
+    rows = system.planetary[0].normal_rows
+    assert len(rows) == 2 * planets
+    for name, (load, _) in rows.items():
+        assert load.mean(axis=0) @ q == pytest.approx(normal, rel=tolerance), name
     out = {name: a @ q for name, (a, _) in system.outputs.items()}
     assert abs(out[f"stage1_{held}_torque_n_m"]) == pytest.approx(torques[held], rel=tolerance)
     free = "carrier" if held == "ring" else "ring"

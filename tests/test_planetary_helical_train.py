@@ -48,17 +48,18 @@ def test_run_holds_the_mean_thrust_and_parkers_rule():
     """The bundled set, frictionless, shot to its periodic steady state (2 s):
 
     * the cycle mean of the sun's axial bearing force is T tan(beta_b) / r_bs (the periodic axial momentum of the
-      sun and the mean torque balance r_bs cos(beta_b) sum N = T; measured 5.7e-6, the linearised turning frame's
-      known 5.6e-6 of docs/planetary.md; the ring 1.3e-5);
+      sun and the mean torque balance r_bs cos(beta_b) sum N = T; measured -1.3e-6 and the ring -3.5e-6 through the
+      train system, the linearised turning frame; the six-DOF model's own run, retired, had -4.9e-6 and -1.3e-5;
+      MuJoCo's exact frame 1.3e-9; asserted 1e-5);
     * the teeth are in phase (28 z_s / 4 integer): every harmonic excites only rotational-axial modes, so the sun's,
       ring's and carrier's in-plane bearing forces and tilting moments cancel (Parker 2000, in three dimensions:
       Eritenel & Parker 2009) to < 1e-9 of the sun's axial force, while the axial ones do not."""
     train = load_train(HELICAL, ["friction.mu=0.0"])
     result = run(train, "lumped", RunOptions())
     thrust = closed_forms()["thrust"]
-    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=3e-5)
-    assert result.outputs["stage_ring_fz_n"].mean() == pytest.approx(-thrust, rel=3e-5)
-    table = result.harmonics
+    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=1e-5)
+    assert result.outputs["stage_ring_fz_n"].mean() == pytest.approx(-thrust, rel=1e-5)
+    table = result.harmonics["stage_sun_planet1"]
     axial = np.abs(table["stage_sun_fz_n"]).max()
     assert axial > 1.0
     for member in ("sun", "ring", "carrier"):
@@ -83,11 +84,11 @@ def test_inconsistent_helical_files_are_refused(setting, message):
 
 
 def test_what_a_helical_set_does_not_run_is_refused(capsys, tmp_path):
-    """A scene and time integration are refused with one sentence, exit 2."""
+    """A scene and another dof than 12 are refused with one sentence, exit 2."""
     assert main(["scene", str(HELICAL), "-o", str(tmp_path / "scene.xml")]) == 2
     assert "is not part of the train system yet" in capsys.readouterr().err
-    with pytest.raises(ModelError, match="leave out --method"):
-        run(load_train(HELICAL), "lumped", RunOptions(method="time"))
+    assert main(["run", str(HELICAL), "--dof", "6"]) == 2
+    assert "--dof 6: planetary.stage is a helical set" in capsys.readouterr().err
 
 
 def arrangement(tmp_path, held: str):
@@ -124,29 +125,27 @@ def test_carrier_driven_arrangements_carry_the_willis_sun_torque_as_thrust(tmp_p
 
 
 def test_campbell_of_the_helical_set():
-    """``gearmj campbell`` of the bundled helical set (carrier frame, gyroscopic tilt terms, six DOF):
+    """``gearmj campbell`` of the bundled helical set through the train system (dof 12: carrier frame, gyroscopic
+    tilt terms):
 
     * the first mesh order is z_s z_r / (z_s + z_r) = 20.7407 sun-shaft orders (Willis; 1e-12);
     * gyroscopic systems (skew G): the degenerate translational-tilting pairs split in proportion to the speed,
-      simple modes move at second order: doubling the speed from 3 % to 6 % of the bundled one doubles every pair's
-      split (measured 2 +- 1.2e-5) and quadruples every simple mode's shift (4 +- 8.6e-4; both asserted 1e-3;
-      simple modes that move less than 1e-9, round-off, are left out)."""
-    from gearmj.planetary.helical_campbell import at_speed, gyroscopic_frequencies, helical_campbell
-    from gearmj.planetary.helical_set import helical_parameters
+      simple modes move at second order: from 1 % to 2 %, 4 % and 8 % of the bundled speed every pair's split
+      doubles at each step (measured 2 +- 2.5e-4) and every simple mode's shift from the previous speed quadruples
+      (4 +- 5.4e-4; both asserted 1e-3)."""
+    from gearmj.studies.campbell import campbell_result
 
     train = load_train(HELICAL)
-    diagram, labels = helical_campbell(train, np.array([100.0, 200.0]), 1)
-    assert diagram.orders[0] == pytest.approx(Z_S * 80 / (Z_S + 80), rel=1e-12) and labels[0] == "stage mesh order 1"
-    params = helical_parameters(train.planetary["stage"].pset).params
-    rest = gyroscopic_frequencies(at_speed(params, 0.0))
-    small, double = (gyroscopic_frequencies(at_speed(params, f)) for f in (0.03, 0.06))
-    paired = np.isclose(rest[1:], rest[:-1], rtol=1e-7)
-    pairs = [i for i in np.flatnonzero(paired)]
-    simple = [i for i in range(rest.size) if not (paired[i - 1] if i > 0 else False) and not (i < paired.size and paired[i])]
+    result = campbell_result(train, np.array([0.01, 0.02, 0.04, 0.08]) * train.drive.speed, 1)
+    assert result.diagram.orders[0] == pytest.approx(Z_S * 80 / (Z_S + 80), rel=1e-12)
+    assert result.labels[0] == "stage mesh order 1" and result.dof == 12
+    rest, small, double, quadruple = result.diagram.natural_frequencies_hz
+    paired = np.isclose(rest[1:], rest[:-1], rtol=5e-4)  # split 2.8e-4 at 1 %; the closest simple modes 7.8e-4
+    pairs = list(np.flatnonzero(paired))
+    simple = [i for i in range(rest.size) if not (i > 0 and paired[i - 1]) and not (i < paired.size and paired[i])]
     assert len(pairs) == 12 and len(simple) == rest.size - 24
     for i in pairs:
-        assert (double[i + 1] - double[i]) / (small[i + 1] - small[i]) == pytest.approx(2.0, rel=1e-3)
-    moved = [i for i in simple if abs(small[i] - rest[i]) > 1e-9 * rest[i]]   # the others: round-off (< 1e-11)
-    assert len(moved) >= len(simple) - 4
-    for i in moved:
-        assert (double[i] - rest[i]) / (small[i] - rest[i]) == pytest.approx(4.0, rel=1e-3)
+        split = [f[i + 1] - f[i] for f in (rest, small, double, quadruple)]
+        assert split[2] / split[1] == pytest.approx(2.0, rel=1e-3) and split[3] / split[2] == pytest.approx(2.0, rel=1e-3)
+    for i in simple:
+        assert (quadruple[i] - double[i]) / (double[i] - small[i]) == pytest.approx(4.0, rel=1e-3)

@@ -190,7 +190,7 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float], metho
     shared = axis == "speed" and bool(train.planetary)  # the sets' reduction does not depend on speed (see below)
     from tqdm import tqdm
 
-    rows = SweepRows()
+    rows = SweepRows(means={} if any(p.pset.helix is not None for p in train.planetary.values()) else None)  # thrusts
     for value in tqdm(values, disable=not progress, desc=f"{method} sweep", unit="pt"):
         system = build(value)
         if shared and basis is None:

@@ -345,3 +345,19 @@ def planetary_at(part: PlanetaryPart, speed_factor: float = 1.0, torque_factor: 
     members = {name: dataclasses.replace(m, speed=m.speed * speed_factor) for name, m in part.members.items()}
     return dataclasses.replace(part, pset=dataclasses.replace(pset, operating=operating, friction=friction),
                                members=members)
+
+
+def at_helical_dof(train, dof: int | None):
+    """``train`` at ``solver.dof = 12`` when it holds a helical set (``helix_angle`` > 0), else ``train`` unchanged.
+
+    A helical set has six coordinates per member, which the train system has at dof 12 only
+    (:mod:`gearmj.system.helical_planetary`); so its runs, sweeps, Campbell diagrams and comparisons take dof 12
+    whatever the file's ``solver.dof`` (default 6). ``dof`` is the one given on the command line or in the options:
+    None or 12; another is refused with one :class:`ModelError` sentence."""
+    helical = [name for name, part in train.planetary.items() if part.pset.helix is not None]
+    if not helical:
+        return train
+    if dof not in (None, 12):
+        raise ModelError(f"--dof {dof}: planetary.{helical[0]} is a helical set, whose members have six degrees of "
+                         "freedom in the train system at dof 12; leave out --dof or give --dof 12.")
+    return train.with_solver(dof=12)

@@ -141,8 +141,18 @@ def out_of_plane_parameters(pset: PlanetarySet) -> dict[str, OutOfPlane]:
                                     "planet", finite=True)}
 
 
-def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> HelicalSet:
-    """The six-DOF model of ``pset`` with ``helix`` (default ``pset.helix``; module doc)."""
+def sun_mesh_stiffness(pset: PlanetarySet, helix: Helix | None = None) -> float:
+    """The mean transverse stiffness (N/m) of the sun-planet mesh by the helical pair's slice method
+    (:func:`gearmj.mesh.helical.mean_transverse_stiffness`), with ``helix`` (default ``pset.helix``)."""
+    helix = helix or pset.helix
+    pair = helical_sun_pair(pset, helix, planetary_geometry(transverse_set(pset, helix)).center_distance)
+    return mean_transverse_stiffness(pair, helical_geometry(pair))
+
+
+def helical_parameters(pset: PlanetarySet, helix: Helix | None = None, sun_stiffness: float | None = None
+                       ) -> HelicalSet:
+    """The six-DOF model of ``pset`` with ``helix`` (default ``pset.helix``; module doc); ``sun_stiffness`` the sun
+    mesh's :func:`sun_mesh_stiffness` when already known (shared over a sweep of speed or mu)."""
     helix = helix or pset.helix
     if helix is None:
         raise ModelError("the set has no helix (helix_angle = 0): use gearmj.planetary.system for a spur set.")
@@ -155,8 +165,9 @@ def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> Helica
     sun_helical = helical_geometry(pair)
     beta, beta_b = sun_helical.helix_angle, sun_helical.base_helix_angle
     ring_helical = HelicalGeometry(geom.ring_mesh, beta, beta_b, min(pset.planet.face_width, pset.ring.face_width))
-    planar = dataclasses.replace(lumped_parameters(tset, cycles),
-                                 sun_mesh_stiffness=mean_transverse_stiffness(pair, sun_helical))
+    if sun_stiffness is None:
+        sun_stiffness = mean_transverse_stiffness(pair, sun_helical)
+    planar = dataclasses.replace(lumped_parameters(tset, cycles), sun_mesh_stiffness=sun_stiffness)
     sun_geom, ring_geom = geom.sun_mesh, geom.ring_mesh
     ring_tangent = ring_geom.L_T
     speeds = kinematics(tset)

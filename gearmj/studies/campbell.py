@@ -19,10 +19,12 @@ import numpy as np
 
 from gearmj.analysis.campbell import Campbell, campbell
 from gearmj.analysis.export import Exportable, frame, variable, xarray
+from gearmj.blas import single_blas_thread
 from gearmj.friction import depends_on_speed
 from gearmj.lumped.assembly import as_train
 from gearmj.lumped.modal import averaged_frequencies
 from gearmj.lumped.sweep import train_builder
+from gearmj.model.planetary import at_helical_dof
 from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 from gearmj.system.build import drive_hinge
@@ -50,6 +52,7 @@ def default_speeds(model: GearPair | GearTrain, dof: int | None = None, count: i
     return np.linspace(0.01 * stop, stop, count)
 
 
+@single_blas_thread  # one small eigenproblem per speed: BLAS threads only contend (4-10x slower on 2 cores)
 def campbell_diagram(model: GearPair | GearTrain, speeds: np.ndarray | None = None, orders=None,
                      dof: int | None = None) -> Campbell:
     """The Campbell diagram at drive ``speeds`` (rad/s; default :func:`default_speeds`) for drive ``orders`` (default
@@ -113,14 +116,7 @@ def campbell_result(model: GearPair | GearTrain, speeds: np.ndarray | None = Non
                     dof: int | None = None) -> CampbellResult:
     """The Campbell diagram of ``model`` at drive ``speeds`` (rad/s; default :func:`default_speeds`) with mesh orders
     1..``mesh_orders`` of every mesh and every shaft's first order."""
-    train = as_train(model)
-    if train.planetary:  # a helical planetary set: its six-DOF model (gearmj.planetary.helical_campbell)
-        from gearmj.planetary.helical_campbell import helical_campbell
-        from gearmj.planetary.helical_run import helical_part
-
-        if helical_part(train) is not None:
-            diagram, labels = helical_campbell(train, speeds, mesh_orders, dof)
-            return CampbellResult(diagram, tuple(labels), 6)
+    train = at_helical_dof(as_train(model), dof)  # a helical set: the train system at dof 12
     orders, labels = campbell_orders(train, dof, mesh_orders)
     return CampbellResult(campbell_diagram(train, speeds, orders, dof), tuple(labels),
                           train.solver.dof if dof is None else dof)

@@ -15,6 +15,7 @@ from gearmj.analysis.export import Exportable, frame, variable, xarray
 from gearmj.analysis.quantities import unit_of
 from gearmj.analysis.result import RunResult
 from gearmj.lumped.assembly import as_train
+from gearmj.model.planetary import at_helical_dof
 from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 from gearmj.studies.run import RunOptions
@@ -145,9 +146,7 @@ def compare(model: GearPair | GearTrain, options: RunOptions | None = None, orde
     from gearmj.system import compile_system
 
     options = RunOptions() if options is None else options
-    train = as_train(model).with_solver(dof=options.dof)
-    if options.dof is None and any(part.pset.helix is not None for part in train.planetary.values()):
-        train = train.with_solver(dof=12)  # a helical set: the six-DOF members of the train system
+    train = at_helical_dof(as_train(model).with_solver(dof=options.dof), options.dof)  # a helical set: dof 12
     system = compile_system(train, options.dof)
     mj = run_on_mujoco(train, options, system=system)
     lumped = run_lumped(train, mj.dof, "shooting", steps_per_cycle=mj.extra["steps_per_cycle"], system=system)

@@ -16,6 +16,7 @@ from gearmj.lumped.assembly import as_train
 from gearmj.lumped.contact import contact_start, has_contact_law
 from gearmj.nonlinear.gear import contact_model_available
 from gearmj.lumped.orbit import steady_state
+from gearmj.model.planetary import at_helical_dof
 from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 from gearmj.system import StartState, TrainSystem, compile_system
@@ -94,13 +95,8 @@ def run(model: GearPair | GearTrain, engine: str | None = None, options: RunOpti
     engine = train.solver.engine if engine is None else engine
     if engine not in ENGINES:
         raise ModelError(f"engine = {engine!r} is not one of {', '.join(ENGINES)}.")
-    if train.planetary and (options.dof or train.solver.dof) != 12:  # a helical set by itself (docs/planetary.md)
-        from gearmj.planetary.helical_run import helical_part, run_helical_set
-
-        if helical_part(train) is not None and engine == "mujoco":  # MuJoCo: the train system's six-DOF set and
-            train = train.with_solver(dof=options.dof or 12)       # its compiled callback (gearmj.system)
-        elif helical_part(train) is not None:
-            return run_helical_set(train, engine, options)
+    if train.planetary:  # a helical set: the six-DOF members of the train system at dof 12 (docs/planetary.md)
+        train = at_helical_dof(train, options.dof)
     if options.drive not in DRIVES:
         raise ModelError(f"drive = {options.drive!r} is not one of {', '.join(DRIVES)}.")
     refuse(options.unused_by(engine), f"the {engine} engine")

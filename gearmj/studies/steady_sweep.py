@@ -22,6 +22,7 @@ import numpy as np
 
 from gearmj.analysis.sweeps import SweepResult
 from gearmj.errors import ModelError
+from gearmj.model.planetary import at_helical_dof
 from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 
@@ -77,16 +78,25 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float | str],
     values = swept_values(axis, values)
     for value in values[[0, -1]]:
         check_value(model, axis, value)
-    if isinstance(model, GearTrain) and model.planetary:  # a helical set: its six-DOF model (docs/planetary.md)
-        from gearmj.planetary.helical_run import helical_part
-        from gearmj.planetary.helical_sweep import helical_sweep
-
-        if helical_part(model) is not None:
-            return helical_sweep(model, axis, values, options)
+    if isinstance(model, GearTrain) and model.planetary:  # a helical set: the train system at dof 12, shot
+        model, options = helical_sweep(model, options)
     if options.direction is not None or uses_contact_law(model):
         return _contact_sweep(model, axis, values, options)
     options, reason = chosen_method(model, axis, values, options)
     return dataclasses.replace(_sweep(model, axis, values, options), method_reason=reason)
+
+
+def helical_sweep(train: GearTrain, options: SweepOptions) -> tuple[GearTrain, SweepOptions]:
+    """A train with a helical planetary set at dof 12 (:func:`gearmj.model.planetary.at_helical_dof`), swept by
+    shooting (``auto``); HBM is refused with one sentence (not available for the set's 12-DOF meshes)."""
+    helical = at_helical_dof(train, options.dof)
+    if helical is train:
+        return train, options
+    if options.method == "hbm":
+        raise ModelError(f"--method hbm: the helical planetary set {next(iter(train.planetary))!r} is swept by "
+                         "shooting (harmonic balance of its 12-DOF meshes is not available); use --method shooting "
+                         "or leave --method out.")
+    return helical, dataclasses.replace(options, method="shooting" if options.method == "auto" else options.method)
 
 
 def uses_contact_law(model: GearPair | GearTrain) -> bool:

@@ -37,7 +37,7 @@ Coulomb's, mesh damping other than proportional; a scene (``laws=False``) by
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -79,6 +79,7 @@ class SystemHelicalPlanetary:
     relative: tuple[tuple[str, np.ndarray], ...]
     replaced: tuple[int, ...]
     outputs: dict                     # name -> (a, b) on the system's coordinates (:func:`_outputs`)
+    normal_rows: dict = field(default_factory=dict)  # mesh name -> ((P, n) rows of its normal load, damping factor)
 
     @property
     def params(self):
@@ -128,12 +129,15 @@ def helical_translations(part: PlanetaryPart) -> list[Coordinate]:
     return coordinates
 
 
-def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate], stations: dict[str, int]
+def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate], stations: dict[str, int],
+                        sun_stiffness: float | None = None
                         ) -> tuple[SystemHelicalPlanetary, list[Spring], list[SystemMesh]]:
-    """The helical set ``part`` on the system's ``coordinates``: its record, springs and meshes (module docstring)."""
+    """The helical set ``part`` on the system's ``coordinates``: its record, springs and meshes (module docstring);
+    ``sun_stiffness`` the sun mesh's mean stiffness when a sweep shares it
+    (:func:`gearmj.system.planetary.static_analysis`)."""
     pset = part.pset
     check_set(pset)
-    helical = helical_parameters(pset)
+    helical = helical_parameters(pset, sun_stiffness=sun_stiffness)
     params = helical.params
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
@@ -145,7 +149,7 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
     labels += [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in PIN_OUT]
     rows += [(label, (row, k, c, 0.0)) for label, (row, k, c) in zip(labels, out_of_plane_rows(params))]
     springs = set_springs(part, rows, lp_index, lp_scale, coordinates, stations)
-    meshes = _meshes(train, part, helical, lp_index, lp_scale, hinges, size)
+    meshes, normal = _meshes(train, part, helical, lp_index, lp_scale, hinges, size)
     _, c_planar, k_planar, f_planar = planar_parts(params.planar)
     k_b, c_b, f_b = bearing_matrices(params.planar)
     c_gyro, k_gyro = gyroscopic_parts(params)
@@ -157,7 +161,7 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
     record = replace(record, frame_stiffness=x.T @ (embed @ (k_planar - k_b) @ embed.T + k_gyro) @ x,
                      frame_damping=x.T @ (embed @ (c_planar - c_b) @ embed.T + c_gyro) @ x,
                      frame_force=x.T @ (embed @ (f_planar - f_b)), rigid=rigid, relative=relative, replaced=replaced,
-                     outputs=_outputs(record, params, springs, size))
+                     outputs=_outputs(record, params, springs, size), normal_rows=normal)
     return record, springs, meshes
 
 
@@ -202,8 +206,10 @@ def mesh_frame(params, n: int, central: str) -> tuple[np.ndarray, list[int]]:
     return np.array(rows)[:, blocks], blocks
 
 
-def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale, hinges, size) -> list[SystemMesh]:
-    """Every sun-planet and ring-planet mesh as a 12-DOF helical mesh of the system (module docstring)."""
+def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale, hinges, size
+            ) -> tuple[list[SystemMesh], dict[str, np.ndarray]]:
+    """(every sun-planet and ring-planet mesh as a 12-DOF helical mesh of the system (module docstring), {mesh name:
+    ((P, size) rows of its total normal load at the table samples, the mesh damping factor c / k, s)})."""
     pset, params, geom = part.pset, helical.params, helical.geometry
     planar = params.planar
     samples = pset.stiffness.positions
@@ -216,29 +222,31 @@ def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale,
     per_mesh = {"sun": (helical.sun_mesh, planar.sun_mesh_stiffness, effective_mass(helical.sun_pair, geom.sun_mesh)),
                 "ring": (helical.ring_mesh, planar.ring_mesh_stiffness, ring_effective_mass(helical.transverse, geom))}
     radii = {"sun": (planar.sun.radius, planar.planet.radius), "ring": (planar.planet.radius, -planar.ring.radius)}
-    meshes = []
+    meshes, normal = [], {}
     for n in range(part.planets):
         planet = f"planet{n + 1}"
         for central, lag in (("sun", sun_lags[n]), ("ring", ring_lags[n])):
             mesh_geom, k_t, m_e = per_mesh[central]
-            full, _ = mesh_tables(params, n, central, mesh_geom, lag, samples, stiffness_density(mesh_geom, k_t),
-                                  pset.friction.mu, pset.operating.direction)
+            full, load = mesh_tables(params, n, central, mesh_geom, lag, samples, stiffness_density(mesh_geom, k_t),
+                                     pset.friction.mu, pset.operating.direction)
             frame, blocks = mesh_frame(params, n, central)
             inverse = np.linalg.inv(frame)
             stiffness = np.ascontiguousarray(inverse.T @ full[:, blocks][:, :, blocks] @ inverse)
-            tables = HelicalMeshTables(stiffness, proportional_damping_factor(k_t, pset.damping.mesh_ratio, m_e)
-                                       * stiffness, period, m_e, k_t)
+            damping = proportional_damping_factor(k_t, pset.damping.mesh_ratio, m_e)
+            tables = HelicalMeshTables(stiffness, damping * stiffness, period, m_e, k_t)
             placed = np.array([to_system(row, lp_index, lp_scale, size) for row in np.eye(params.size)[blocks]])
             selection = frame @ placed
             indices = tuple(int(j) for j in np.flatnonzero(np.abs(selection).sum(axis=0)))
             pinion, gear = (central, planet) if central == "sun" else (planet, central)
+            normal[f"{part.name}_{central}_{planet}"] = (load @ np.array(
+                [to_system(row, lp_index, lp_scale, size) for row in np.eye(params.size)]), damping)
             meshes.append(SystemMesh(
                 f"{part.name}_{central}_{planet}", "helical", f"{part.name}_{pinion}", f"{part.name}_{gear}",
                 views[central], indices, np.ascontiguousarray(selection[:, list(indices)]), None, tables,
                 period=period, roll_speed=pitch / period, roll_offset=0.0, base_pitch=pitch,
                 pinion_radius=radii[central][0], gear_radius=radii[central][1], pinion_hinge=hinges[pinion],
                 gear_hinge=hinges.get(gear, -1), frame=np.eye(2)))
-    return meshes
+    return meshes, normal
 
 
 def _outputs(record: SystemHelicalPlanetary, params, springs: list[Spring], size: int) -> dict:
@@ -272,4 +280,25 @@ def _outputs(record: SystemHelicalPlanetary, params, springs: list[Spring], size
             rows, area = affine_rows(record.helical.params, n, central), zone(record.helical.params, central)
             row = to_system(rows.h0 + area.centre * rows.hl, record.index, record.scale, size)
             outputs[f"{record.name}_{central}_planet{n + 1}_m"] = (row, zero)
+    return outputs
+
+
+def normal_load_outputs(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None
+                        ) -> dict[str, np.ndarray]:
+    """``<mesh>_normal_n``: the total normal load (N) of every helical set's mesh along a record (``q``, ``q_rate``
+    (N, n) at ``time``), the sum over its contact lines of k w (h q + (c / k) h q') with the contact-line rows h at
+    the mesh's phase (``roll``: the roll distance of each mesh, default the nominal phase t / T), linear between the
+    table samples: He's N = k delta + c delta' of the mesh's contact lines (the six-DOF model's
+    ``HelicalPlanetaryLTV.mesh_loads`` was the stiffness part)."""
+    meshes = {mesh.name: mesh for mesh in system.meshes}
+    outputs = {}
+    for record in system.planetary:
+        for name, (rows, damping) in getattr(record, "normal_rows", {}).items():
+            mesh = meshes[name]
+            s = mesh.roll_speed * time + mesh.roll_offset if roll is None or name not in roll else roll[name]
+            position = np.mod(s / mesh.base_pitch, 1.0) * len(rows)
+            j0 = np.floor(position).astype(int) % len(rows)
+            weight = (position - np.floor(position))[:, None]
+            along = (1 - weight) * rows[j0] + weight * rows[(j0 + 1) % len(rows)]
+            outputs[f"{name}_normal_n"] = np.einsum("ta,ta->t", along, q + damping * q_rate)
     return outputs

@@ -95,6 +95,10 @@ def evaluate(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray,
         s = mesh.roll_speed * time + mesh.roll_offset if roll is None or mesh.name not in roll else roll[mesh.name]
         rate = mesh.roll_speed if roll_rate is None else roll_rate[mesh.name]
         outputs |= pair_load_outputs(mesh.tables, mesh.table_pitch, s, rate, q @ row, q_rate @ row, prefix)
+    if system.planetary:  # the helical sets' mesh loads (their 12-DOF meshes have no spur tables)
+        from gearmj.system.helical_planetary import normal_load_outputs
+
+        outputs |= normal_load_outputs(system, time, q, q_rate, roll)
     return outputs
 
 

@@ -152,7 +152,13 @@ def set_coordinates(train: GearTrain, coordinates: list[Coordinate], dof: int = 
 
 
 def static_analysis(part: PlanetaryPart):
-    """The static mesh analyses of a set (sun-planet, ring-planet), to share over a sweep that keeps the load."""
+    """The static mesh analyses of a set (sun-planet, ring-planet), to share over a sweep that keeps the load; of a
+    helical set the sun mesh's mean transverse stiffness by the helical pair's slice method (N/m,
+    :func:`gearmj.planetary.helical_set.sun_mesh_stiffness`: the costly part of compiling it, 0.1 s)."""
+    if part.pset.helix is not None:
+        from gearmj.planetary.helical_set import sun_mesh_stiffness
+
+        return sun_mesh_stiffness(part.pset)
     return static_analyses(part.pset, part.geometry)
 
 
@@ -165,7 +171,7 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     if part.pset.helix is not None and dof == 12 and laws:
         from gearmj.system.helical_planetary import compile_helical_set
 
-        return compile_helical_set(train, part, coordinates, stations)
+        return compile_helical_set(train, part, coordinates, stations, static)
     if part.pset.helix is not None and dof == 12:
         raise ModelError(f"planetary.{part.name}: a scene of a helical set is not part of the train system yet (its "
                          "runs are: gearmj run --dof 12 on both engines, sweep, campbell; docs/planetary.md).")
