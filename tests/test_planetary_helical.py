@@ -146,9 +146,9 @@ def test_static_axial_and_tilting_loads_against_hand_statics(hand):
     q = np.linalg.solve(system.stiffness, system.force[..., None])[..., 0]
     beta_b, r_bs, torque = params.base_helix_angle, params.planar.sun.radius, pset.operating.sun_torque
     load = torque / (pset.planets * r_bs * math.cos(beta_b))
-    time = np.arange(system.samples) * system.period / system.samples
-    for name, values in ltv.mesh_loads(time, q).items():
-        assert np.allclose(values, load, rtol=1e-10), name
+    full = ltv.full_state(q)   # the quasi-static state at every sample, and each mesh's load rows there
+    for mesh in ltv.meshes:
+        assert np.allclose(np.einsum("ja,ja->j", mesh.load_rows, full), load, rtol=1e-10), mesh.name
 
     def out(name):
         return system.output(name, q, np.zeros_like(q))

@@ -63,8 +63,8 @@ def test_a_speed_sweep_value_is_the_run_at_that_speed(capsys):
 def test_torque_sweep_mean_thrust_is_t_tan_beta_b_over_r_bs():
     """Independent: frictionless, the mean sun thrust is T tan(beta_b) / r_bs at every torque (measured -1.3e-6, the
     turning frame's known linearisation; the six-DOF model's own sweep, retired: -4.9e-6), the
-    ring's opposite (-3.5e-6); the mean normal load of every sun mesh is T / (N r_bs cos beta_b) (the mean torque
-    balance; measured 1.3e-6). Linear in T to 2e-8: the stiffness analyses are those of each load, which only the
+    ring's opposite (-3.5e-6); the mean normal load of every sun and ring mesh is T / (N r_bs cos beta_b) (the mean torque
+    balance; measured 3.6e-6 on every mesh). Linear in T to 2e-8: the stiffness analyses are those of each load, which only the
     frame's 1e-6 sees."""
     model = gearmj.load(HELICAL, **{"friction.mu": 0.0})
     sweep = gearmj.sweep(model, "torque", ["100 N*m", "400 N*m"])
@@ -75,7 +75,8 @@ def test_torque_sweep_mean_thrust_is_t_tan_beta_b_over_r_bs():
     assert np.max(np.abs(sweep.means["stage_ring_fz_n"] / expected + 1)) < 1e-5
     normal = expected / (4 * math.sin(closed_forms()["beta_b"]))   # T tan(beta_b) / r_bs = N W sin(beta_b)
     for n in range(1, 5):
-        assert np.max(np.abs(sweep.means[f"stage_sun_planet{n}_normal_n"] / normal - 1)) < 1e-5
+        for central in ("sun", "ring"):
+            assert np.max(np.abs(sweep.means[f"stage_{central}_planet{n}_normal_n"] / normal - 1)) < 1e-5
     frame = sweep.to_dataframe()  # the means are columns with their units
     assert np.array_equal(frame["stage_sun_fz_n_mean"], thrust) and frame.attrs["units"]["stage_sun_fz_n_mean"] == "N"
 

@@ -113,14 +113,15 @@ def test_carrier_driven_arrangements_carry_the_willis_sun_torque_as_thrust(tmp_p
     """Carrier in at 800 N m (frictionless): the ring-held step-up stage runs the forward set backwards, the sun-held
     overdrive forwards; in both the sun's static torque is Willis' 800 z_s / (z_s + z_r) and its bearing's mean
     axial force T_s tan(beta_b) / r_bs, with the sign of the sun-driven set (the same flanks are loaded). Measured
-    -5.2e-6 (step-up) and 1.7e-5 (sun held): the turning frame's linearisation, as above; asserted 1e-4."""
+    through the train system -1.4e-6 (step-up) and 4.6e-6 (sun held): the turning frame's linearisation, as above
+    (the six-DOF model's own run, retired: -5.2e-6, 1.7e-5); asserted 2e-5."""
     train = load_train(arrangement(tmp_path, held), ["friction.mu=0.0"])
     part = train.planetary["stage"]
     assert part.pset.operating.direction == (-1 if held == "ring" else 1)
     assert part.pset.operating.sun_torque == pytest.approx(800.0 * Z_S / (Z_S + 80), rel=1e-12)
     result = run(train, "lumped", RunOptions())
     thrust = closed_forms()["thrust"] * part.pset.operating.sun_torque / TORQUE
-    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=1e-4)
+    assert result.outputs["stage_sun_fz_n"].mean() == pytest.approx(thrust, rel=2e-5)
     assert result.max_floquet_multiplier < 1.0
 
 

@@ -25,7 +25,8 @@ Outputs (constant rows): every coordinate (``_m`` translations and u, ``_rad`` t
 central member ``<member>_fx_n`` / ``_fy_n`` / ``_fz_n`` and tilting moments ``_mx_nm`` / ``_my_nm`` (on the member),
 the axial force and tilting moments of each planet pin ``planet<n>_pin_fz_n``, ``_mr_nm``, ``_mt_nm`` (on the
 planet), and each mesh's compression at its zone centre ``sun_planet<n>_m``, ``ring_planet<n>_m``.
-:meth:`HelicalPlanetaryLTV.mesh_loads` gives each mesh's total normal load along a trajectory.
+Each mesh's total normal load along a trajectory is an output of the train system
+(:func:`gearmj.system.helical_planetary.normal_load_outputs`, from the load rows of :func:`mesh_tables`).
 """
 
 from __future__ import annotations
@@ -53,8 +54,9 @@ from gearmj.planetary.reduction import Reduction
 
 @dataclass(frozen=True)
 class HelicalMesh:
-    """One mesh of one planet over the system period: stiffness and damping (P, n_full, n_full) and the load row
-    (P, n_full) whose product with the coordinates is the mesh's total normal load (N)."""
+    """One mesh of one planet over the system period: stiffness and damping (P, n_full, n_full) and the load rows
+    (P, n_full) whose product with the coordinates is the mesh's total normal load (N; the train system's
+    ``_normal_n`` outputs are these rows)."""
 
     name: str
     stiffness: np.ndarray
@@ -78,19 +80,6 @@ class HelicalPlanetaryLTV:
     def full_state(self, q: np.ndarray) -> np.ndarray:
         """Physical coordinates (..., 6 (N + 3)) of reduced states q (..., n) (:meth:`Reduction.full_state`)."""
         return self.reduction.full_state(q)
-
-    def mesh_loads(self, time: np.ndarray, q: np.ndarray) -> dict[str, np.ndarray]:
-        """Total normal load of every mesh (N) along a trajectory (stiffness part; time in s, q reduced)."""
-        period, count = self.system.period, self.system.samples
-        position = np.mod(time, period) / period * count
-        j0 = np.floor(position).astype(int) % count
-        weight = (position - np.floor(position))[:, None]
-        full = self.full_state(q)
-        loads = {}
-        for mesh in self.meshes:
-            rows = (1 - weight) * mesh.load_rows[j0] + weight * mesh.load_rows[(j0 + 1) % count]
-            loads[mesh.name] = np.einsum("ta,ta->t", rows, full)
-        return loads
 
 
 def check_set(pset: PlanetarySet) -> None:
