@@ -127,20 +127,37 @@ def _out_of_plane(support: Support, inertia: float, mass: float, zeta: float, la
     return OutOfPlane(inertia, axial, tilt, damping(axial, mass), damping(tilt, inertia))
 
 
-def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> HelicalSet:
-    """The six-DOF model of ``pset`` with ``helix`` (default ``pset.helix``; module doc)."""
+def out_of_plane_parameters(pset: PlanetarySet) -> dict[str, OutOfPlane]:
+    """The axial and tilting parameters of the sun, ring, carrier and planets (their pins): diametral inertias
+    (:func:`gearmj.mesh.helical.diametral_inertia`; the ring a thin ring J/2 + m b^2/12, the carrier a plate J/2),
+    the supports' ``bearing_stiffness_z`` and ``tilt_stiffness`` with 2 zeta sqrt(k m) damping."""
+    zeta = pset.damping.bearing_ratio
+    ring, carrier = pset.ring, pset.carrier
+    ring_tilt = ring.polar_inertia / 2 + ring.mass * ring.face_width**2 / 12
+    return {"sun": _out_of_plane(pset.sun.support, diametral_inertia(pset.sun), pset.sun.mass, zeta, "sun"),
+            "ring": _out_of_plane(ring.support, ring_tilt, ring.mass, zeta, "ring"),
+            "carrier": _out_of_plane(carrier.support, carrier.polar_inertia / 2, carrier.mass, zeta, "carrier"),
+            "planet": _out_of_plane(pset.planet.support, diametral_inertia(pset.planet), pset.planet.mass, zeta,
+                                    "planet", finite=True)}
+
+
+def sun_mesh_stiffness(pset: PlanetarySet, helix: Helix | None = None) -> float:
+    """The mean transverse stiffness (N/m) of the sun-planet mesh by the helical pair's slice method
+    (:func:`gearmj.mesh.helical.mean_transverse_stiffness`), with ``helix`` (default ``pset.helix``)."""
+    helix = helix or pset.helix
+    pair = helical_sun_pair(pset, helix, planetary_geometry(transverse_set(pset, helix)).center_distance)
+    return mean_transverse_stiffness(pair, helical_geometry(pair))
+
+
+def helical_parameters(pset: PlanetarySet, helix: Helix | None = None, sun_stiffness: float | None = None
+                       ) -> HelicalSet:
+    """The six-DOF model of ``pset`` with ``helix`` (default ``pset.helix``; module doc); ``sun_stiffness`` the sun
+    mesh's :func:`sun_mesh_stiffness` when already known (shared over a sweep of speed or mu)."""
     helix = helix or pset.helix
     if helix is None:
         raise ModelError("the set has no helix (helix_angle = 0): use gearmj.planetary.system for a spur set.")
     hand = planet_hand(helix)
-    zeta = pset.damping.bearing_ratio
-    ring, carrier = pset.ring, pset.carrier
-    ring_tilt = ring.polar_inertia / 2 + ring.mass * ring.face_width**2 / 12
-    out = {"sun": _out_of_plane(pset.sun.support, diametral_inertia(pset.sun), pset.sun.mass, zeta, "sun"),
-           "ring": _out_of_plane(ring.support, ring_tilt, ring.mass, zeta, "ring"),
-           "carrier": _out_of_plane(carrier.support, carrier.polar_inertia / 2, carrier.mass, zeta, "carrier"),
-           "planet": _out_of_plane(pset.planet.support, diametral_inertia(pset.planet), pset.planet.mass, zeta,
-                                   "planet", finite=True)}
+    out = out_of_plane_parameters(pset)
     tset = transverse_set(pset, helix)
     geom = planetary_geometry(tset)
     cycles = planetary_meshes(tset, geom)
@@ -148,8 +165,9 @@ def helical_parameters(pset: PlanetarySet, helix: Helix | None = None) -> Helica
     sun_helical = helical_geometry(pair)
     beta, beta_b = sun_helical.helix_angle, sun_helical.base_helix_angle
     ring_helical = HelicalGeometry(geom.ring_mesh, beta, beta_b, min(pset.planet.face_width, pset.ring.face_width))
-    planar = dataclasses.replace(lumped_parameters(tset, cycles),
-                                 sun_mesh_stiffness=mean_transverse_stiffness(pair, sun_helical))
+    if sun_stiffness is None:
+        sun_stiffness = mean_transverse_stiffness(pair, sun_helical)
+    planar = dataclasses.replace(lumped_parameters(tset, cycles), sun_mesh_stiffness=sun_stiffness)
     sun_geom, ring_geom = geom.sun_mesh, geom.ring_mesh
     ring_tangent = ring_geom.L_T
     speeds = kinematics(tset)

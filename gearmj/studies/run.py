@@ -16,6 +16,7 @@ from gearmj.lumped.assembly import as_train
 from gearmj.lumped.contact import contact_start, has_contact_law
 from gearmj.nonlinear.gear import contact_model_available
 from gearmj.lumped.orbit import steady_state
+from gearmj.model.planetary import at_helical_dof
 from gearmj.model.schema import GearPair
 from gearmj.model.train import GearTrain
 from gearmj.system import StartState, TrainSystem, compile_system
@@ -94,16 +95,8 @@ def run(model: GearPair | GearTrain, engine: str | None = None, options: RunOpti
     engine = train.solver.engine if engine is None else engine
     if engine not in ENGINES:
         raise ModelError(f"engine = {engine!r} is not one of {', '.join(ENGINES)}.")
-    if train.planetary:  # a helical planetary set runs its own six-DOF model (docs/planetary.md)
-        from gearmj.planetary.helical_run import helical_part, run_helical_set
-
-        if helical_part(train) is not None and engine == "mujoco":
-            from gearmj.studies.helical_mujoco import run_helical_on_mujoco
-
-            refuse(options.unused_by(engine), "the mujoco engine")
-            return run_helical_on_mujoco(train, options)
-        if helical_part(train) is not None:
-            return run_helical_set(train, engine, options)
+    if train.planetary:  # a helical set: the six-DOF members of the train system at dof 12 (docs/planetary.md)
+        train = at_helical_dof(train, options.dof)
     if options.drive not in DRIVES:
         raise ModelError(f"drive = {options.drive!r} is not one of {', '.join(DRIVES)}.")
     refuse(options.unused_by(engine), f"the {engine} engine")
