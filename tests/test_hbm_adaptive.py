@@ -201,3 +201,20 @@ def test_sweep_command_defaults_to_auto_and_reports_the_choice(capsys):
     reason = payload["method_reason"]
     assert reason.startswith(f"{payload['method']}: ") and "harmonic balance" in reason and "shooting with" in reason
     assert np.array(payload["harmonics"]["dte_m"]).shape == (3, 3)
+
+
+def test_balances_split_into_more_chunks_than_systems_solve_every_system(monkeypatch):
+    """A batch whose one system already exceeds the memory chunk (a large train: a helical planetary set at dof 12)
+    is split into at most one chunk per system; before, ``np.array_split`` into more chunks than systems handed the
+    solver empty chunks (ValueError). Consistency: the chunked balances equal the unchunked ones to round-off."""
+    import gearmj.hbm.adaptive as adaptive
+
+    systems = [at_rpm(2000.0), at_rpm(2100.0)]
+    solver = AdaptiveBalance(systems[0], ORDERS)
+    whole = solver.balances(systems)
+    monkeypatch.setattr(adaptive, "CHUNK_ENTRIES", 1)
+    chunked = solver.balances(systems)
+    for a, b in zip(whole, chunked):
+        assert a.terms == b.terms
+        for name, values in a.coefficients.items():
+            np.testing.assert_allclose(b.coefficients[name], values, rtol=1e-12, atol=1e-12 * np.abs(values).max())

@@ -166,7 +166,7 @@ class AdaptiveBalance:
         for j in range(int(start.min()), last + 1):
             waiting = np.flatnonzero(~done & (start <= j))
             chunks = -(-len(waiting) * (self.rungs[j] + 1) ** 2 * self.coupling.size // CHUNK_ENTRIES)
-            for pending in np.array_split(waiting, max(1, chunks)) if waiting.size else []:
+            for pending in np.array_split(waiting, min(max(1, chunks), waiting.size)) if waiting.size else []:
                 errors, coefficients, fine, sign = self._pairs(frequencies[pending], self.rungs[j])
                 passed = (errors <= tolerance) | (j == last)
                 accepted = pending[passed]

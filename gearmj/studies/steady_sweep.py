@@ -88,14 +88,15 @@ def sweep(model: GearPair | GearTrain, axis: str, values: Iterable[float | str],
 
 def helical_sweep(train: GearTrain, options: SweepOptions) -> tuple[GearTrain, SweepOptions]:
     """A train with a helical planetary set at dof 12 (:func:`gearmj.model.planetary.at_helical_dof`), swept by
-    shooting (``auto``); HBM is refused with one sentence (not available for the set's 12-DOF meshes)."""
+    shooting (``auto``); HBM is refused with one sentence (far costlier than shooting for the set)."""
     helical = at_helical_dof(train, options.dof)
     if helical is train:
         return train, options
     if options.method == "hbm":
         raise ModelError(f"--method hbm: the helical planetary set {next(iter(train.planetary))!r} is swept by "
-                         "shooting (harmonic balance of its 12-DOF meshes is not available); use --method shooting "
-                         "or leave --method out.")
+                         "shooting (its harmonic balance over 6 (N + 3) coordinates and the carrier-frame mesh "
+                         "period took 3 min for two speeds against about 0.4 s by shooting); use --method shooting or "
+                         "leave --method out.")
     return helical, dataclasses.replace(options, method="shooting" if options.method == "auto" else options.method)
 
 
