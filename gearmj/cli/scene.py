@@ -35,11 +35,12 @@ def picture_size(text: str) -> tuple[int, int]:
 
 def run(args) -> int:
     from gearmj.mj.scene import write_scene
+    from gearmj.model.planetary import at_helical_dof
     from gearmj.system import compile_system
 
     if not (args.output or args.png):
         raise ModelError("gearmj scene needs -o FILE.xml, --png FILE.png or both.")
-    system = compile_system(common.train_from_args(args), laws=False)
+    system = compile_system(at_helical_dof(common.train_from_args(args), None), laws=False)  # a helical set: 12
     with tempfile.TemporaryDirectory(prefix="gearmj-scene-") as scratch:
         files = write_scene(system, args.output or Path(scratch) / "scene.xml")
         payload = {"scene": str(files[0]) if args.output else None,

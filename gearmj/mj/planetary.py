@@ -9,8 +9,11 @@
 
 MuJoCo's multibody dynamics give the planets their Coriolis, centripetal and Euler forces on the turning carrier;
 the meshes come from the callback through :mod:`gearmj.mj.frames`. Visual: involute teeth of the sun and the planets,
-the ring's internal teeth in a rim, the carrier's plate. The tooth phases at t = 0 are those of each mesh's roll
-offset (:func:`gearmj.model.layout.tooth_angles` of every sun-planet mesh).
+the ring's internal teeth in a rim, the carrier's plate; the teeth of a helical set twisted along the reference helix
+of each member's hand (:func:`gearmj.mj.meshes.gear_mesh`, :func:`~gearmj.mj.meshes.ring_mesh`). The tooth phases at
+t = 0 (of the mid-face sections) are those of each sun-planet mesh's exact lag (Parker & Lin's,
+:func:`gearmj.planetary.phasing.mesh_lags`, the roll offset (-gamma mod 1) lambda of a planar set's scene;
+:func:`gearmj.model.layout.tooth_angles`).
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import numpy as np
 
 from gearmj.mj.meshes import gear_mesh, plate_mesh, ring_mesh, stl_bytes
 from gearmj.model.layout import tooth_angles
+from gearmj.planetary.phasing import mesh_lags
 from gearmj.system.planetary import SystemPlanetary, hinge_name
 
 AXES = {"x": "1 0 0", "y": "0 1 0", "tx": "1 0 0", "ty": "0 1 0"}
@@ -71,11 +75,12 @@ class SetBuilder:
         geom = part.geometry
         alpha = geom.sun_mesh.reference_pressure_angle
         if member == "sun":
-            self._visual(body, f"{part.name}_sun", gear_mesh(geom.sun_mesh.pinion, alpha, pset.sun.face_width, 0.0,
-                                                            angles["sun"]), "0.75 0.6 0.3 1")
+            self._visual(body, f"{part.name}_sun", gear_mesh(geom.sun_mesh.pinion, alpha, pset.sun.face_width,
+                                                            self._helix("sun"), angles["sun"]), "0.75 0.6 0.3 1")
         elif member == "ring":
             self._visual(body, f"{part.name}_ring", ring_mesh(geom.ring_mesh.gear, alpha, pset.ring.face_width,
-                                                             part.rim_radius, angles["ring"]), "0.55 0.55 0.6 1")
+                                                             part.rim_radius, angles["ring"], self._helix("ring")),
+                         "0.55 0.55 0.6 1")
         else:
             width = max(pset.planet.face_width, pset.ring.face_width)
             plate = plate_mesh(geom.center_distance + 0.6 * geom.sun_mesh.gear.root_radius, 0.3 * width)
@@ -110,7 +115,14 @@ class SetBuilder:
                       diaginertia=_fmt([diametral, diametral, inertia]))
         geom = part.geometry
         self._visual(body, name, gear_mesh(geom.sun_mesh.gear, geom.sun_mesh.reference_pressure_angle,
-                                           pset.planet.face_width, 0.0, tooth), "0.7 0.7 0.75 1")
+                                           pset.planet.face_width, self._helix("planet"), tooth), "0.7 0.7 0.75 1")
+
+    def _helix(self, member: str) -> float:
+        """The reference helix angle of ``member``'s visual teeth, signed by its hand (> 0 right; 0: a spur set), rad."""
+        helix = self.part.pset.helix
+        if helix is None:
+            return 0.0
+        return helix.angle if getattr(helix, member) == "right" else -helix.angle
 
     def _visual(self, body: ET.Element, name: str, mesh, rgba: str) -> None:
         self.builder.assets[f"{name}.stl"] = stl_bytes(mesh)
@@ -119,10 +131,10 @@ class SetBuilder:
 
     def _tooth_angles(self) -> dict[str, float]:
         """World polar angles of tooth 0 of the sun, the planets and the ring at t = 0 (module docstring): each planet
-        from its sun mesh at that mesh's roll offset; the ring with a space facing planet 1's nearest tooth."""
+        from its sun mesh at that mesh's exact lag; the ring with a space facing planet 1's nearest tooth."""
         part, geom = self.part, self.part.geometry
         sun_geom = geom.sun_mesh
-        offsets = {m.name: m.roll_offset for m in self.system.meshes}
+        sun_lags, _ = mesh_lags(geom)
         v = (sun_geom.L_XY, sun_geom.pinion.base_radius + sun_geom.gear.base_radius)
         mirrored = part.sense > 0  # the sun turns counter-clockwise
         angles = {}
@@ -130,7 +142,7 @@ class SetBuilder:
             beta = part.world_angle(psi)
             loa = beta + math.atan2(v[1], v[0]) if mirrored else beta - math.atan2(v[1], v[0])
             mesh = SimpleNamespace(pinion="sun", gear="planet", angle=loa, mirrored=mirrored,
-                                   roll_offset=offsets.get(f"{part.name}_sun_planet{n + 1}", 0.0))
+                                   roll_offset=float((-sun_lags[n] % 1.0) * geom.base_pitch))
             found = tooth_angles(mesh, sun_geom)
             angles.setdefault("sun", found["sun"])
             angles[f"planet{n + 1}"] = found["planet"]

@@ -30,8 +30,7 @@ are joined to rigidly), ``<set>_<member>_x/_y/_z/_tx/_ty`` (absent when that sup
 The parameters are those of the set's own six-DOF model (:func:`gearmj.planetary.helical_set.helical_parameters`),
 so the system equals it (consistency: tests/test_planetary_helical_system.py). Refused where the model is read or by
 :func:`gearmj.planetary.helical_system.check_set` (one sentence each): pin position errors, friction other than
-Coulomb's, mesh damping other than proportional; a scene (``laws=False``) by
-:func:`gearmj.system.planetary.compile_set`.
+Coulomb's, mesh damping other than proportional. A scene (``laws=False``) compiles it with its laws.
 """
 
 from __future__ import annotations

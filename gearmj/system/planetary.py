@@ -167,14 +167,11 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     """The set ``part`` on the system's ``coordinates`` (``stations``: each shaft's first station hinge): its record,
     springs and meshes (module docstring; a helical set at ``dof`` 12: :mod:`gearmj.system.helical_planetary`).
     ``static`` = :func:`static_analysis` skips the stiffness analyses; ``laws=False`` leaves the mesh laws out (a
-    scene)."""
-    if part.pset.helix is not None and dof == 12 and laws:
+    scene; a helical set keeps them)."""
+    if part.pset.helix is not None and dof == 12:  # a scene (laws=False) too: its laws take 0.1 s
         from gearmj.system.helical_planetary import compile_helical_set
 
         return compile_helical_set(train, part, coordinates, stations, static)
-    if part.pset.helix is not None and dof == 12:
-        raise ModelError(f"planetary.{part.name}: a scene of a helical set is not part of the train system yet (its "
-                         "runs are: gearmj run --dof 12 on both engines, sweep, campbell; docs/planetary.md).")
     if part.pset.helix is not None:
         raise ModelError(f"planetary.{part.name}: a helical set is not part of the train system yet at solver.dof = "
                          f"{dof} (its members have six degrees of freedom: use solver.dof = 12 or --dof 12); gearmj "
