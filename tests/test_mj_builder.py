@@ -8,28 +8,31 @@ import math
 import mujoco
 import numpy as np
 import pytest
+import trimesh
 
 from gearmj.geometry.spur import spur_geometry
 from gearmj.mj.frames import frame_map
 from gearmj.mj.builder import build_mjcf
 from gearmj.mj.callback import joint_addresses
-from gearmj.mj.meshes import gear_mesh, transverse_outline
+from gearmj.geometry.internal import ring_circles
+from gearmj.mj.meshes import gear_mesh, ring_mesh, transverse_outline
 from gearmj.mj.scene import write_scene
 from gearmj.model.layout import first_tooth_angles
 from gearmj.model.loader import load_train
+from gearmj.model.planetary import at_helical_dof
 from gearmj.system import compile_system
 
 from conftest import MODELS, ROOT
 
-#: every bundled model with a train system (a helical planetary set has one at dof 12 only: docs/planetary.md)
-MODEL_FILES = sorted(p for p in MODELS.glob("*.toml") if p.stem != "planetary_helical")
-#: bundled models without a committed scene (a scene of a helical set is refused)
-NO_SCENE = ("planetary_helical_two_stage",)
+#: every bundled model (a helical planetary set at dof 12, as gearmj scene and run take it: docs/planetary.md)
+MODEL_FILES = sorted(MODELS.glob("*.toml"))
+#: bundled models without a committed scene: the helical sets' twisted meshes are 7-9 MB of STL, built here instead
+NO_SCENE = ("planetary_helical", "planetary_helical_two_stage")
 
 
 @pytest.fixture(scope="module", params=MODEL_FILES, ids=lambda p: p.stem)
 def system(request):
-    return compile_system(load_train(request.param)), request.param
+    return compile_system(at_helical_dof(load_train(request.param), None)), request.param
 
 
 def test_every_bundled_model_compiles_with_the_system_inertias_and_the_nominal_keyframe(system):
@@ -60,13 +63,16 @@ def test_every_bundled_model_compiles_with_the_system_inertias_and_the_nominal_k
 
 def test_committed_scene_is_current_and_loads_with_plain_mujoco(system, tmp_path):
     system, path = system
-    if path.stem in NO_SCENE:
-        pytest.skip("a scene of a helical planetary set is refused (docs/planetary.md)")
     scene = ROOT / "scenes" / f"{path.stem}.xml"
-    if not scene.exists():
+    fresh = write_scene(system, tmp_path / scene.name)
+    if path.stem in NO_SCENE:  # not committed: the scene written here, its meshes closed solids
+        assert not scene.exists(), f"{scene.name} is committed: drop it from NO_SCENE"
+        scene = fresh[0]
+        assert all(trimesh.load(f).is_watertight for f in fresh[1:])
+    elif not scene.exists():
         pytest.fail(f"scene {scene.name} is missing: run gearmj scene {path} -o {scene}")
-    fresh = write_scene(system, tmp_path / scene.name)[0]
-    assert scene.read_text() == fresh.read_text(), "scene is stale: regenerate it with gearmj scene"
+    else:
+        assert scene.read_text() == fresh[0].read_text(), "scene is stale: regenerate it with gearmj scene"
     model = mujoco.MjModel.from_xml_path(str(scene))
     assert model.nmesh == sum(len(station.gears) for shaft in system.shafts for station in shaft.stations) + sum(
         3 + part.part.planets for part in system.planetary)  # a set: sun, ring, carrier plate, planets
@@ -87,6 +93,29 @@ def test_spur_and_helical_meshes_are_closed_and_have_the_gear_area(example_i):
     assert spur.volume == pytest.approx(area * b, rel=1e-9)
     assert math.pi * circles.root_radius**2 < area < math.pi * circles.tip_radius**2
     assert area == pytest.approx(math.pi * circles.reference_radius**2, rel=0.03)
+
+
+def test_helical_ring_mesh_is_closed_and_has_the_ring_volume():
+    """The internal ring of planetary_helical (80 teeth, 2.13 mm transverse module, 30 mm face, 12 mm rim): twisting
+    its sections keeps its volume, which lies close to the annulus between the reference circle and the rim (teeth
+    and spaces share the reference circle)."""
+    module, alpha, face = 2e-3 / math.cos(math.radians(20)), math.radians(20), 0.03
+    circles = ring_circles(80, module, alpha)
+    rim = circles.root_radius + 0.012
+    spur = ring_mesh(circles, alpha, face, rim)
+    helical = ring_mesh(circles, alpha, face, rim, 0.1, math.radians(20))
+    assert spur.is_watertight and spur.is_volume and helical.is_watertight and helical.is_volume
+    assert helical.volume == pytest.approx(spur.volume, rel=1e-3)
+    assert spur.volume == pytest.approx(math.pi * (rim**2 - circles.reference_radius**2) * face, rel=0.01)
+    # the twist of the top section against the bottom one: face tan(beta) / r_ref about the axis, counter-clockwise
+    # (a right hand): the phase of the tooth pattern, arg sum exp(i z theta) / z over the tip lands' vertices
+    # (consistency: the mesh's own formula)
+    tip = helical.vertices[np.isclose(np.hypot(*helical.vertices[:, :2].T), circles.tip_radius, rtol=1e-9)]
+    phase = [np.angle(np.exp(80j * np.arctan2(v[:, 1], v[:, 0])).sum()) / 80 for v in
+             (tip[tip[:, 2] < -face / 2 + 1e-9], tip[tip[:, 2] > face / 2 - 1e-9])]
+    pitch = 2 * math.pi / 80
+    expected = face * math.tan(math.radians(20)) / circles.reference_radius
+    assert (phase[1] - phase[0]) % pitch == pytest.approx(expected % pitch, rel=1e-9)
 
 
 def test_outline_flanks_are_involutes_with_the_reference_thickness(example_i):
