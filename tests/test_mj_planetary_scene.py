@@ -13,6 +13,7 @@ module.
 from __future__ import annotations
 
 import io
+import json
 
 import mujoco
 import numpy as np
@@ -145,3 +146,29 @@ def test_planets_without_their_lags_interfere(monkeypatch, three_planets):
     monkeypatch.setattr(gearmj.mj.planetary, "mesh_lags", lambda geom: (0.0 * lags(geom)[0], lags(geom)[1]))
     worst = worst_mesh(scene_system(three_planets))
     assert worst["sun_penetration"] > 0.5 and worst["ring_penetration"] > 0.5, worst
+
+
+@pytest.mark.slow
+def test_cli_scene_and_picture_of_the_helical_set(tmp_path, capsys):
+    """``gearmj scene planetary_helical -o --png``: the set's file has solver.dof 6, the scene takes dof 12; the MJCF
+    loads with plain MuJoCo (sun, ring, carrier plate, four planets) and the picture shows the gears inside its frame."""
+    from matplotlib.image import imread
+
+    from gearmj.cli import main
+
+    png = tmp_path / "set.png"
+    assert main(["scene", "planetary_helical", "-o", str(tmp_path / "set.xml"), "--png", str(png), "--size",
+                 "240x160", "--renderer", "software", "--json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert len(payload["assets"]) == 7 and payload["renderer"] == "software (matplotlib)"
+    model = mujoco.MjModel.from_xml_path(payload["scene"])
+    joints = {model.joint(i).name for i in range(model.njnt)}
+    assert model.nmesh == 7 and {f"stage_{member}_{axis}" for member in ("sun", "ring", "carrier")
+                                 for axis in ("x", "y", "z", "tx", "ty")} <= joints
+    assert {f"stage_planet{n}_{axis}" for n in range(1, 5) for axis in ("radial", "tangential", "z", "tr", "tt",
+                                                                          "rot")} <= joints
+    rgb = imread(png)[..., :3]
+    gears = rgb.max(axis=-1) - rgb.min(axis=-1) > 0.08
+    rows, columns = np.nonzero(gears)
+    assert rows.min() > 0 and columns.min() > 0 and rows.max() < 159 and columns.max() < 239
+    assert 0.2 < gears.mean() < 0.8
