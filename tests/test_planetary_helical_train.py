@@ -83,10 +83,8 @@ def test_inconsistent_helical_files_are_refused(setting, message):
         load_train(HELICAL, setting)
 
 
-def test_what_a_helical_set_does_not_run_is_refused(capsys, tmp_path):
-    """A scene and another dof than 12 are refused with one sentence, exit 2."""
-    assert main(["scene", str(HELICAL), "-o", str(tmp_path / "scene.xml")]) == 2
-    assert "is not part of the train system yet" in capsys.readouterr().err
+def test_what_a_helical_set_does_not_run_is_refused(capsys):
+    """Another dof than 12 is refused with one sentence, exit 2 (scenes: tests/test_mj_planetary_scene.py)."""
     assert main(["run", str(HELICAL), "--dof", "6"]) == 2
     assert "--dof 6: planetary.stage is a helical set" in capsys.readouterr().err
 
