@@ -276,6 +276,10 @@ def load_mesh_pair(path: str | Path, overrides: list[str] | tuple[str, ...] = ()
             raise ModelError(f"--mesh {mesh}: {str(path)!r} is a pair file (one mesh); leave --mesh out.")
         return load_model(path, overrides)
     train = load_train(path, overrides)
+    if not train.meshes:
+        sets = ", ".join(repr(name) for name in train.planetary)
+        raise ModelError(f"{str(path)!r} has no parallel-axis mesh (planetary set {sets} only) and this command "
+                         "takes one gear pair; a planetary set runs with run, sweep, campbell, compare and scene.")
     if mesh not in train.meshes:
         given = "" if mesh is None else f"--mesh {mesh} is not a mesh of the train; "
         raise ModelError(f"{given}{str(path)!r} is a gear-train file: give --mesh NAME, one of "
