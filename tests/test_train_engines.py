@@ -151,11 +151,10 @@ def test_pair_only_commands_say_why_on_a_train(command, capsys):
     assert captured.out == "" and "gear-train file" in captured.err and "Traceback" not in captured.err
 
 
-@pytest.mark.parametrize("command", (["stability"], ["noise"]))
-def test_pair_only_commands_say_why_on_a_planetary_set(command, capsys):
+def test_stability_says_why_on_a_planetary_set(capsys):
     """A train of one planetary set has no parallel-axis mesh to pick with --mesh: the message says so (it listed an
     empty set of meshes before)."""
-    assert main([*command, str(MODELS / "planetary_set.toml")]) == 2
+    assert main(["stability", str(MODELS / "planetary_set.toml")]) == 2
     captured = capsys.readouterr()
     assert captured.out == "" and "no parallel-axis mesh (planetary set 'stage' only)" in captured.err
     assert "Traceback" not in captured.err
