@@ -52,8 +52,8 @@ from gearmj.planetary.lumped import time_invariant_parts as planar_parts
 from gearmj.planetary.meshes import ring_effective_mass, ring_view
 from gearmj.planetary.phasing import mesh_lags
 from gearmj.system.model import Coordinate, Spring, SystemMesh
-from gearmj.system.planetary import (bearing_labels, hinge_name, member_sense, mesh_selection_rows, planet_speed,
-                                     relative_rows, set_springs, support_force, to_system)
+from gearmj.system.planetary import (CarrierFrame, bearing_labels, hinge_name, member_sense, mesh_selection_rows,
+                                     planet_speed, relative_rows, set_springs, support_force, to_system)
 
 #: the axes of the out-of-plane springs of :func:`out_of_plane_rows`: per central member, then per planet pin
 CENTRAL_OUT = ("z", "tx", "ty")
@@ -61,7 +61,7 @@ PIN_OUT = ("axial", "tilt_r", "tilt_t")
 
 
 @dataclass(frozen=True)
-class SystemHelicalPlanetary:
+class SystemHelicalPlanetary(CarrierFrame):
     """A helical set compiled into a system (module docstring); arrays on the system's n coordinates."""
 
     name: str
@@ -84,14 +84,6 @@ class SystemHelicalPlanetary:
     def params(self):
         """The planar Lin & Parker parameters of the transverse section."""
         return self.helical.params.planar
-
-    @property
-    def carrier_speed(self) -> float:
-        return self.params.carrier_speed
-
-    @property
-    def turning(self) -> bool:
-        return self.carrier_speed != 0.0
 
     def expand(self, size: int) -> np.ndarray:
         """(6 (N + 3), size) X with q_6 = X q."""

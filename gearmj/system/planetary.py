@@ -49,8 +49,21 @@ from gearmj.planetary.phasing import mesh_lags, phased_cycle
 from gearmj.system.model import Coordinate, Spring, SystemMesh
 
 
+class CarrierFrame:
+    """The carrier frame of a compiled set (planar or helical) from its planar parameters ``params``."""
+
+    @property
+    def carrier_speed(self) -> float:
+        """Omega_c in the sense of the sun's static torque, rad/s (0 for a star set)."""
+        return self.params.carrier_speed
+
+    @property
+    def turning(self) -> bool:
+        return self.carrier_speed != 0.0
+
+
 @dataclass(frozen=True)
-class SystemPlanetary:
+class SystemPlanetary(CarrierFrame):
     """A set compiled into a system (module docstring); arrays on the system's n coordinates."""
 
     name: str
@@ -67,15 +80,6 @@ class SystemPlanetary:
     rigid: dict[int, float]           # components of the rigid rotation that are not the coordinates' speeds
     relative: tuple[tuple[str, np.ndarray], ...]   # relative rows (name, row) for the reduction
     replaced: tuple[int, ...]         # translations that a relative row replaces (the planets' tangential)
-
-    @property
-    def carrier_speed(self) -> float:
-        """Omega_c in the sense of the sun's static torque, rad/s (0 for a star set)."""
-        return self.params.carrier_speed
-
-    @property
-    def turning(self) -> bool:
-        return self.carrier_speed != 0.0
 
     def row(self, lp_row: np.ndarray, size: int) -> np.ndarray:
         """A row over Lin & Parker's coordinates as a row over the system's ``size`` coordinates."""
