@@ -142,7 +142,7 @@ def test_compiled_contact_law_equals_the_python_reference_in_partial_contact():
     """Consistency: the compiled law of both engines (``apply_meshes``, MuJoCo's cfunc callback) equals the Python
     reference of the Python callback (``reference_loads``) for the unilateral and backlash laws at states around
     the static deflection, where some pairs are in contact and some are not, in the nominal and actual phase."""
-    from gearmj.system.compiled import reference_loads
+    from gearmj.system.reference_loads import reference_loads
     from gearmj.system.reduction import static_state
 
     rng = np.random.default_rng(7)

@@ -17,7 +17,8 @@ from gearmj.lumped.run import run_lumped
 from gearmj.mesh.spur import STIFFNESS
 from gearmj.model.loader import load_train
 from gearmj.system import compile_system
-from gearmj.system.compiled import apply_meshes, pack_meshes, reference_loads
+from gearmj.system.compiled import apply_meshes, pack_meshes
+from gearmj.system.reference_loads import reference_loads
 
 from test_errors_engines import SPUR, displaced_tooth
 

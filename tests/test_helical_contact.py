@@ -28,7 +28,8 @@ from gearmj.mesh.helical import line_quadrature
 from gearmj.mesh.helical_contact import ERROR, LENGTH, ROW_H, SLICE_RULE, STIFFNESS
 from gearmj.model.loader import load_train
 from gearmj.system import compile_system, static_state
-from gearmj.system.compiled import apply_meshes, pack_meshes, reference_loads
+from gearmj.system.compiled import apply_meshes, pack_meshes
+from gearmj.system.reference_loads import reference_loads
 from gearmj.system.contact import record_contact
 from gearmj.system.matrices import matrices_at
 from gearmj.system.reduction import reduction

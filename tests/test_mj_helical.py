@@ -14,7 +14,7 @@ from gearmj.mj.scene import write_scene
 from gearmj.model.loader import load_model, load_train
 from gearmj.studies.compare import history_difference, relative_difference
 from gearmj.system import compile_system
-from gearmj.system.compiled import reference_loads
+from gearmj.system.reference_loads import reference_loads
 
 from conftest import mujoco_run, simulation
 

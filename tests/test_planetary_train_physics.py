@@ -18,7 +18,7 @@ from gearmj.lumped.orbit import steady_state
 from gearmj.model.loader import load_train
 from gearmj.planetary.phasing import excitation, mesh_lags
 from gearmj.system import compile_system, evaluate, reduction, static_state
-from gearmj.system.compiled import reference_loads
+from gearmj.system.reference_loads import reference_loads
 from gearmj.system.matrices import averaged_matrices
 
 from planetary_fixtures import lin_parker_train

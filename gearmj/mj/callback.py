@@ -9,7 +9,7 @@ from the pinion hinge (actual: s = r_bp phi_p + s_0), evaluates the law and adds
 Two implementations: the compiled path, a numba ``cfunc`` that finds the ``mjData`` in a process-wide registry
 and inlines :func:`gearmj.system.compiled.inlined_mesh_loads` -- the body of the function the lumped RK4 steps
 with -- on the data's arrays through their addresses; and the Python reference :class:`PythonMeshForce`
-(:func:`gearmj.system.compiled.reference_loads`). The callback is process-global; every entry is keyed by the
+(:func:`gearmj.system.reference_loads.reference_loads`). The callback is process-global; every entry is keyed by the
 ``mjData*`` address, so the callback does nothing for a model that was not attached (the guard). A system with
 planetary sets goes through the map between its joints and its coordinates (:mod:`gearmj.mj.frames`).
 :func:`attach` returns a handle; keep it alive while the data is stepped.
@@ -34,7 +34,8 @@ from gearmj.mj.frames import FrameMap, fold_frames, frame_map, mapped_meshes
 from gearmj.mj.grid import attach_grids
 from gearmj.system import TrainSystem
 from gearmj.system.compiled import ACTUAL, FLOAT_BLOCK, INT_BLOCK, PHASES, f64_at, i64_at, pack_meshes
-from gearmj.system.compiled import inlined_mesh_loads, reference_loads
+from gearmj.system.compiled import inlined_mesh_loads
+from gearmj.system.reference_loads import reference_loads
 
 # registry row: mjData*, qpos*, qvel*, qfrc_passive*, nq, nv, meshes, int block*, float block*, work*, clock address,
 # and for a system with planetary sets (gearmj.mj.frames; n = 0 otherwise): n, addresses*, speeds*, mapped*, E,
@@ -94,7 +95,7 @@ def _passive(model_addr, data_addr):
 
 
 class PythonMeshForce:
-    """The Python reference callback for one MjData (:func:`gearmj.system.compiled.reference_loads`)."""
+    """The Python reference callback for one MjData (:func:`gearmj.system.reference_loads.reference_loads`)."""
 
     def __init__(self, system: TrainSystem, addresses: np.ndarray, clock: int, phase: int) -> None:
         self.system, self.addresses, self.clock, self.phase = system, addresses, clock, phase

@@ -25,8 +25,8 @@ from gearmj.mesh.contact import LINEAR, blended_contact_loads
 from gearmj.mesh.helical_contact import SLICE_ROW, blended_slice_loads
 from gearmj.mesh.helical import (add_blended_error_loads, blended_helical_factor_loads, blended_helical_loads,
                                  blended_helical_stiffness_loads, stiffness_factors)
-from gearmj.mesh.spur import (CONDENSED, RATE_CONDENSED, blended_condensed, condensed_tables, mesh_loads,
-                              periodic_cell, rate_condensed_loads)
+from gearmj.mesh.spur import (CONDENSED, RATE_CONDENSED, blended_condensed, condensed_tables, periodic_cell,
+                              rate_condensed_loads)
 
 SPUR, HELICAL = 0, 1
 NOMINAL, ACTUAL = 0, 1
@@ -359,47 +359,3 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
             add_blended_error_loads(errors, roll / floats[m, CONTACT], roll_rate, forced, loads)
         for k in range(count):  # and scatter the loads back through the transposed selection
             out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
-
-
-def reference_loads(system, q: np.ndarray, q_rate: np.ndarray, clock: float, roll: dict | None = None,
-                    holds: dict | None = None) -> np.ndarray:
-    """The mesh loads on the coordinates (n,) in plain Python/numpy: the reference :func:`apply_meshes` is tested
-    against (spur: :func:`gearmj.mesh.spur.mesh_loads` at the two table positions, blended; a spur mesh with a
-    contact law: :func:`gearmj.mesh.contact.blended_contact_loads`; helical: the tables blended). ``roll`` maps mesh
-    names to (s, ds/dt) (default: the nominal phase at ``clock``); ``holds`` mesh names to held contact modes (as
-    :attr:`PackedMeshes.holds`; default: the rule)."""
-    out = np.zeros(system.size)
-    for mesh in system.meshes:
-        local = mesh.selection @ q[list(mesh.indices)]
-        local_rate = mesh.selection @ q_rate[list(mesh.indices)]
-        s, rate = (roll or {}).get(mesh.name, (mesh.roll_speed * clock + mesh.roll_offset, mesh.roll_speed))
-        if mesh.nonlinear and mesh.kind == "helical":
-            loads = np.zeros(12)
-            blended_slice_loads(mesh.slices, mesh.slice_errors, s / mesh.table_pitch, rate, local, local_rate, 1.0,
-                                loads)
-            np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
-            continue
-        if mesh.nonlinear:
-            loads, sums = np.zeros(6), np.zeros(4)
-            blended_contact_loads(mesh.tables, coast_over_period(mesh), mesh.table_pitch, mesh.pinion_radius,
-                                  mesh.gear_radius, mesh.contact.pressure_angle, s, rate, local, local_rate, 1.0,
-                                  mesh.contact.law, mesh.contact.gap, sums, loads,
-                                  (holds or {}).get(mesh.name, np.zeros(0, dtype=np.int64)))
-            np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
-            continue
-        if mesh.kind == "spur":
-            tables = mesh.tables
-            ds = mesh.table_pitch / tables.shape[2]
-            j0, j1, w = periodic_cell(s / mesh.table_pitch, tables.shape[2])
-            below, above = (mesh_loads(tables, mesh.table_pitch, mesh.pinion_radius, mesh.gear_radius, j * ds, rate,
-                                       local, local_rate) for j in (j0, j1))
-        else:
-            j0, j1, w = periodic_cell(s / mesh.base_pitch, mesh.helical.stiffness.shape[0])
-            below, above = (-(mesh.helical.stiffness[j] @ local + mesh.helical.damping[j] @ local_rate)
-                            for j in (j0, j1))
-        loads = (1.0 - w) * below + w * above
-        if mesh.kind == "helical" and mesh.error_loads is not None:
-            e0, e1, v = periodic_cell(s / mesh.table_pitch, mesh.error_loads.shape[0])
-            loads = loads + np.array([1.0, rate]) @ ((1.0 - v) * mesh.error_loads[e0] + v * mesh.error_loads[e1])
-        np.add.at(out, list(mesh.indices), mesh.selection.T @ loads)
-    return out
