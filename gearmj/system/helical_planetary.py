@@ -52,8 +52,8 @@ from gearmj.planetary.lumped import time_invariant_parts as planar_parts
 from gearmj.planetary.meshes import ring_effective_mass, ring_view
 from gearmj.planetary.phasing import mesh_lags
 from gearmj.system.model import Coordinate, Spring, SystemMesh
-from gearmj.system.planetary import (CarrierFrame, bearing_labels, hinge_name, member_sense, mesh_selection_rows,
-                                     planet_speed, relative_rows, set_springs, support_force, to_system)
+from gearmj.system.planetary import (CarrierFrame, bearing_labels, coordinate_map, mesh_selection_rows, planet_speed,
+                                     relative_rows, set_springs, support_force, to_system)
 
 #: the axes of the out-of-plane springs of :func:`out_of_plane_rows`: per central member, then per planet pin
 CENTRAL_OUT = ("z", "tx", "ty")
@@ -132,7 +132,8 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
     params = helical.params
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
-    lp_index, lp_scale, hinges = _six_dof_map(part, helical, index)
+    lp_index, lp_scale, hinges = coordinate_map(part, helical.params.planar, index, helical.params.size, central_index,
+                                                planet_index, AXES[:5], PLANET_AXES[:5])
     embed = planar_embedding(part.planets)
     rows = [(label, (embed @ row, k, c, offset)) for label, (row, k, c, offset)
             in zip(bearing_labels(part), bearing_rows(params.planar))]
@@ -154,28 +155,6 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
                      frame_force=x.T @ (embed @ (f_planar - f_b)), rigid=rigid, relative=relative, replaced=replaced,
                      outputs=_outputs(record, params, springs, size), normal_rows=normal)
     return record, springs, meshes
-
-
-def _six_dof_map(part: PlanetaryPart, helical: HelicalSet, index: dict[str, int]):
-    """(index, scale, hinges) of the six-DOF coordinates on the system's (module docstring)."""
-    planar = helical.params.planar
-    count = helical.params.size
-    lp_index, lp_scale, hinges = [-1] * count, [1.0] * count, {}
-    for member in CENTRAL:
-        i = central_index(member)
-        for k, axis in enumerate(AXES[:5]):
-            lp_index[i + k] = index.get(f"{part.name}_{member}_{axis}", -1)
-        name = hinge_name(part, member)
-        if name is not None:
-            hinges[member] = lp_index[i + 5] = index[name]
-            lp_scale[i + 5] = getattr(planar, member).radius * member_sense(part, member)
-    for n in range(part.planets):
-        p = planet_index(n)
-        for k, axis in enumerate(PLANET_AXES[:5]):
-            lp_index[p + k] = index[f"{part.name}_planet{n + 1}_{axis}"]
-        lp_index[p + 5] = hinges[f"planet{n + 1}"] = index[f"{part.name}_planet{n + 1}_rot"]
-        lp_scale[p + 5] = -part.direction * planar.planet.radius
-    return tuple(lp_index), tuple(lp_scale), hinges
 
 
 def mesh_frame(params, n: int, central: str) -> tuple[np.ndarray, list[int]]:

@@ -185,7 +185,8 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
     size = len(coordinates)
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None
     params = _parameters(part, cycles)
-    lp_index, lp_scale, hinges = _lp_map(part, params, index)
+    lp_index, lp_scale, hinges = coordinate_map(part, params, index, params.size, central_index, planet_index,
+                                                ("x", "y"), ("radial", "tangential"))
     rows = zip(bearing_labels(part), bearing_rows(params))
     springs = set_springs(part, rows, lp_index, lp_scale, coordinates, stations)
     meshes = _meshes(train, part, params, cycles, lp_index, lp_scale, hinges, size)
@@ -214,24 +215,28 @@ def _parameters(part: PlanetaryPart, cycles: PlanetaryMeshes | None) -> LumpedPl
     return dataclasses.replace(params, planet_errors=part.pin_errors)
 
 
-def _lp_map(part: PlanetaryPart, params: LumpedPlanetary, index: dict[str, int]):
-    """(index, scale, hinges): the system coordinate and scale of each Lin & Parker coordinate (module docstring)."""
-    count = params.size
-    lp_index, lp_scale, hinges = [-1] * count, [1.0] * count, {}
+def coordinate_map(part: PlanetaryPart, planar, index: dict[str, int], size: int, central_at, planet_at,
+                   member_axes: tuple[str, ...], planet_axes: tuple[str, ...]):
+    """(index, scale, hinges): the system coordinate and scale of each coordinate of a set's model (module
+    docstring) of ``size`` coordinates, a central member's block at ``central_at(member)`` (its translations
+    ``member_axes``, then u = r theta), planet n's at ``planet_at(n)`` (``planet_axes``, then u_n = r_bp theta_n);
+    ``planar`` the Lin & Parker parameters (radii). The planar model: ("x", "y") and ("radial", "tangential"); the
+    helical: the five translations and tilts of each."""
+    lp_index, lp_scale, hinges = [-1] * size, [1.0] * size, {}
     for member in CENTRAL:
-        i = central_index(member)
-        for k, axis in enumerate(("x", "y")):
+        i, width = central_at(member), len(member_axes)
+        for k, axis in enumerate(member_axes):
             lp_index[i + k] = index.get(f"{part.name}_{member}_{axis}", -1)
         name = hinge_name(part, member)
         if name is not None:
-            hinges[member] = lp_index[i + 2] = index[name]
-            lp_scale[i + 2] = getattr(params, member).radius * member_sense(part, member)
+            hinges[member] = lp_index[i + width] = index[name]
+            lp_scale[i + width] = getattr(planar, member).radius * member_sense(part, member)
     for n in range(part.planets):
-        p = planet_index(n)
-        lp_index[p:p + 3] = (index[f"{part.name}_planet{n + 1}_radial"], index[f"{part.name}_planet{n + 1}_tangential"],
-                             index[f"{part.name}_planet{n + 1}_rot"])
-        lp_scale[p + 2] = -part.direction * params.planet.radius   # u_n = r_bp theta_n; the hinge along its rotation
-        hinges[f"planet{n + 1}"] = lp_index[p + 2]
+        p, width = planet_at(n), len(planet_axes)
+        for k, axis in enumerate(planet_axes):
+            lp_index[p + k] = index[f"{part.name}_planet{n + 1}_{axis}"]
+        lp_index[p + width] = hinges[f"planet{n + 1}"] = index[f"{part.name}_planet{n + 1}_rot"]
+        lp_scale[p + width] = -part.direction * planar.planet.radius   # the hinge along the planet's rotation
     return tuple(lp_index), tuple(lp_scale), hinges
 
 
