@@ -15,6 +15,10 @@ shooting at half the step.
     python tests/benchmarks/bench_planetary_train_shooting.py [--speeds 24] [--rpm 500:6000] [--quick]
 
 ``--quick`` leaves out the slow full-period rows (kernel and dense shooting) and the two slower baselines.
+
+Without ``--quick`` a second pass times, interleaved per speed with the engine again, time integration of one fixed
+length for every speed (the sweep's longest settling from the static state, in cycles): the dissertation's method of
+one transient length for a sweep, the baseline of the pairs' ratio in ``bench_shooting.py``.
 """
 
 from __future__ import annotations
@@ -81,8 +85,9 @@ def full_orbit(system, steps: int):
     return periodic_orbit(kernel_system(system), reduction(system), steps, system.period.period)
 
 
-def by_transient(system, steps: int, start: StartState, max_cycles: int = 3000):
-    """Time integration from ``start`` until the last period's spectrum settles (module docstring)."""
+def by_transient(system, steps: int, start: StartState, max_cycles: int = 3000, fixed: bool = False):
+    """Time integration from ``start`` until the last period's spectrum settles (module docstring), or for
+    ``max_cycles`` cycles whatever it does (``fixed``)."""
     kernel, n = kernel_system(system), system.size
     h = system.period.period / steps
     z = np.concatenate([start.q, start.q_rate])[None, :]
@@ -93,7 +98,7 @@ def by_transient(system, steps: int, start: StartState, max_cycles: int = 3000):
         last = propagate(kernel, z, np.ones(1), steps, h, t, 1)[:, 0]
         z, t, cycles = last[-1][None, :], t + steps * h, cycles + CHUNK
         current = spectra(system, last[:-1, :n], last[:-1, n:])
-        if previous is not None and relative_error(current, previous) < TOLERANCE / 30:
+        if not fixed and previous is not None and relative_error(current, previous) < TOLERANCE / 30:
             return current, cycles
         previous = current
     return current, cycles
@@ -150,6 +155,7 @@ def main() -> None:
             results[method].append(spectrum)
         previous_start = StartState(orbit.q[0], orbit.q_rate[0])
         loads.append(os.getloadavg()[0])
+    fixed = None if args.quick else fixed_length_pass(systems, steps, max(cycles["static"]), basis)
     refined = [by_shooting(s, 2 * n)[0] for s, n in zip(systems, steps)]
     errors = {key: [relative_error(a, b) for a, b in zip(values, refined)] for key, values in results.items()}
     print(f"four-planet set 29/25/79 through the train path, {args.speeds} sun speeds {low:g}-{high:g} rpm, "
@@ -167,6 +173,13 @@ def main() -> None:
     for base in cycles:
         rows = ", ".join(f"{m} {times[base].sum() / times[m].sum():.1f}x" for m in methods if m not in cycles)
         print(f"ratio time ({base}) / shooting: {rows}   (load {min(loads):.1f}-{max(loads):.1f})")
+    if fixed is not None:
+        engine, transient, spectra_fixed, loads_fixed, length = fixed
+        error = max(relative_error(a, b) for a, b in zip(spectra_fixed, refined))
+        print(f"  second pass: time integration of one fixed length ({length} cycles from the static state, the "
+              f"sweep's longest) {transient.sum():.3f} s   error {error:.2e}; engine again {engine.sum():.3f} s")
+        print(f"ratio fixed-length time / engine (bench_shooting's baseline for pairs): "
+              f"{transient.sum() / engine.sum():.1f}x   (load {min(loads_fixed):.1f}-{max(loads_fixed):.1f})")
     print("per band (fastest baseline / engine, errors engine / baseline, load):")
     for band in np.array_split(np.arange(len(systems)), 3):
         ratio = times["previous"][band].sum() / times["krylov"][band].sum()
@@ -175,6 +188,24 @@ def main() -> None:
               f"{times['previous'][band].sum() / len(band) * 1e3:.0f} ms per speed)  errors "
               f"{max(errors['krylov'][i] for i in band):.2e} / {max(errors['previous'][i] for i in band):.2e}  "
               f"load {min(loads[i] for i in band):.1f}-{max(loads[i] for i in band):.1f}")
+
+
+def fixed_length_pass(systems, steps, length: int, basis):
+    """(engine times, fixed-length transient times, their spectra, loads, length): every speed's time integration
+    from the static state for ``length`` cycles, interleaved with the engine's solve of the same speed."""
+    engine, transient = np.zeros(len(systems)), np.zeros(len(systems))
+    spectra_fixed, loads = [], []
+    for index, (system, count) in enumerate(zip(systems, steps)):
+        for method in ("engine", "fixed") if index % 2 == 0 else ("fixed", "engine"):
+            begin = time.perf_counter()
+            if method == "engine":
+                by_shooting(system, count, "krylov", basis)
+                engine[index] = time.perf_counter() - begin
+            else:
+                spectra_fixed.append(by_transient(system, count, static_state(system), length, fixed=True)[0])
+                transient[index] = time.perf_counter() - begin
+        loads.append(os.getloadavg()[0])
+    return engine, transient, spectra_fixed, loads, length
 
 
 if __name__ == "__main__":
