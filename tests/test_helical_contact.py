@@ -24,6 +24,7 @@ from gearmj import AssumptionWarning, ModelError
 from gearmj.geometry.helical import helical_geometry
 from gearmj.lumped.kernel import kernel_system, propagate
 from gearmj.lumped.run import run_lumped
+from gearmj.lumped.sweep import sweep
 from gearmj.mesh.helical import line_quadrature
 from gearmj.mesh.helical_contact import ERROR, LENGTH, ROW_H, SLICE_RULE, STIFFNESS
 from gearmj.model.loader import load_train
@@ -219,4 +220,35 @@ def test_a_linear_run_says_when_part_of_the_face_pulls():
     resonance = ['operating.torque="100 lbf*in"', "damping.mesh_ratio=0.005", 'operating.speed="19600 rpm"']
     assert any(w.startswith("face separation") for w in run_lumped(load_train(HELICAL, resonance), 12).warnings)
     pressed = run_lumped(load_train(HELICAL, ['operating.speed="3000 rpm"', "damping.mesh_ratio=0.2"]), 12)
+    assert not any("separation" in w for w in pressed.warnings)
+
+
+def _lowest_line_load(messages: list[str]) -> float:
+    """The line load (N/m) quoted by the face-separation warning among ``messages``."""
+    message = next(w for w in messages if "face separation" in w)
+    return float(message.split("line load of ")[1].split(" N/m")[0])
+
+
+@pytest.mark.slow
+def test_harmonic_balance_says_when_part_of_the_face_pulls():
+    """HBM sweeps check the contact lines as shooting does (the orbit rebuilt from its harmonics, mean included, at
+    the dense system's coefficient samples: :func:`gearmj.hbm.adaptive.lowest_face_loads`). Lead slope 80 um at
+    300 rpm, zeta_m 0.2: the smallest line load equals the frozen-time static states' (independent Newton solve per
+    table node) to 1 % (measured -4.082e5 against shooting's -4.084e5); the bundled pair's separating resonance
+    (100 lb-in, 19600 rpm, zeta_m 0.005) against the shooting orbit (a second solver: consistency) to 1 %
+    (-4133 / -4134 N/m); 2000 lb-in at 3000 rpm warns of nothing. Before, HBM sweeps of a 12-DOF helical pair did not
+    look at the face, and their tooth-separation messages reached the terminal but not the result."""
+    lifting = ['pinion.errors.lead_slope="80 um"', 'operating.speed="300 rpm"', "damping.mesh_ratio=0.2"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AssumptionWarning)
+        linear = compile_system(load_train(HELICAL, lifting), 12)
+        _, _, static_least = _static_face(compile_system(load_train(HELICAL, lifting + UNILATERAL), 12), linear)
+        quasi_static = sweep(load_train(HELICAL, lifting), "speed", [300 * math.pi / 30], "hbm", dof=12)
+        resonance = ['operating.torque="100 lbf*in"', "damping.mesh_ratio=0.005"]
+        at_resonance = [sweep(load_train(HELICAL, resonance), "speed", [19600 * math.pi / 30], method, dof=12)
+                        for method in ("hbm", "shooting")]
+        pressed = sweep(load_train(HELICAL, ["damping.mesh_ratio=0.2"]), "speed", [3000 * math.pi / 30], "hbm", dof=12)
+    assert _lowest_line_load(quasi_static.warnings) == pytest.approx(static_least.min(), rel=1e-2)
+    balanced, shot = (_lowest_line_load(r.warnings) for r in at_resonance)
+    assert balanced < 0 and balanced == pytest.approx(shot, rel=1e-2)
     assert not any("separation" in w for w in pressed.warnings)

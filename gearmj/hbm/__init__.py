@@ -103,7 +103,13 @@ class HarmonicSweep:
     coefficients: dict[str, np.ndarray]     # (len(values), K) complex; amplitudes are 2 |Y_k|
     terms: np.ndarray
     error_estimate: np.ndarray
-    warnings: list[str]                     # "value = v: message" (v in SI)
+    messages: list[list[str]]               # per value: instability, tooth or face separation, no convergence
+
+    @property
+    def warnings(self) -> list[str]:
+        """Every value's messages as "value = v: message" (v in SI)."""
+        return [f"value = {value:.6g}: {message}" for value, found in zip(self.values, self.messages)
+                for message in found]
 
     @property
     def complex_harmonics(self) -> dict[str, np.ndarray]:
@@ -137,9 +143,8 @@ def harmonic_sweep(build_system: Callable[[float], object], values: Iterable[flo
             results += adaptive.balances(batch)
             bar.update(len(batch))
     table = {name: np.array([r.coefficients[name] for r in results]) for name in results[0].coefficients}
-    messages = [f"value = {value:.6g}: {message}" for value, r in zip(values, results) for message in r.warnings]
     return HarmonicSweep(values, table, np.array([r.terms for r in results]),
-                         np.array([r.error_estimate for r in results]), messages)
+                         np.array([r.error_estimate for r in results]), [list(r.warnings) for r in results])
 
 
 def _batches(systems: Iterable, size: int):

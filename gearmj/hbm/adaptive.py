@@ -36,7 +36,7 @@ import numpy as np
 from gearmj.errors import ModelError
 from gearmj.hbm.lowrank import HillSolver, MeshCoupling, MeshSolution
 from gearmj.hbm.truncation import TruncationEstimate
-from gearmj.system.outputs import separation_warning
+from gearmj.system.outputs import face_separation_warnings, separation_warning
 
 #: balances solved at once are split so that each batch holds at most this many (N + 1)^2 n entries (memory)
 CHUNK_ENTRIES = 2_000_000
@@ -217,6 +217,7 @@ class AdaptiveBalance:
             return warnings
         subharmonic = self.solver.subharmonic_sign(fine.frequency, max(2, fine.terms // 2))
         lowest = lowest_pair_loads(systems, self.solver, fine)
+        faces = lowest_face_loads(systems, self.solver, fine)
         for k in range(len(systems)):
             if sign[k] < 0:
                 warnings[k].append("parametric instability: a real Floquet multiplier exceeds +1 (the Hill "
@@ -228,6 +229,7 @@ class AdaptiveBalance:
                                    "unstable and free vibration grows.")
             if lowest is not None and lowest[k] < 0.0:
                 warnings[k].append(separation_warning(lowest[k]))
+            warnings[k] += face_separation_warnings(faces[k])
         return warnings
 
 
@@ -254,6 +256,21 @@ def lowest_pair_loads(systems: list, solver: HillSolver, solution: MeshSolution)
                                       np.full(roll.shape, cycle.base_pitch / s.period),
                                       np.ascontiguousarray(x), np.ascontiguousarray(v))[0].min()
                      for s, x, v in zip(systems, delta, delta_rate)])
+
+
+def lowest_face_loads(systems: list, solver: HillSolver, solution: MeshSolution) -> list[dict[str, float]]:
+    """Per system, {mesh: smallest slice line load (N/m)} of its linear 12-DOF helical meshes along the periodic
+    orbit of ``solution`` (mean included) at the system's P coefficient samples (:class:`gearmj.system.contact.
+    FaceCheck`; empty without such meshes)."""
+    if all(s.face is None for s in systems):
+        return [{} for _ in systems]
+    orders = np.arange(solution.terms + 1)
+    q = solver.response([solution], orders)[0]                                   # (V, N + 1, n)
+    rate = 1j * np.multiply.outer(solution.frequency, orders)[..., None] * q
+    points = systems[0].samples
+    w, w_rate = (np.moveaxis(at_positions(np.moveaxis(c, 1, 2), points), 1, 2) for c in (q, rate))
+    phase = np.arange(points) / points
+    return [{} if s.face is None else s.face.lowest(phase, x, v) for s, x, v in zip(systems, w, w_rate)]
 
 
 def at_positions(coefficients: np.ndarray, points: int) -> np.ndarray:

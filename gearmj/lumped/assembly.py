@@ -22,6 +22,7 @@ from gearmj.lumped.system import PeriodicSystem
 from gearmj.model.schema import GearPair
 from gearmj.model.train import PAIR_MESH, GearTrain, train_from_pair
 from gearmj.system import TrainSystem, compile_system, reduction
+from gearmj.system.contact import face_check
 from gearmj.system.matrices import sampled_matrices
 
 DOF_CHOICES = (1, 6, 12)
@@ -93,4 +94,4 @@ def periodic_system(system: TrainSystem, samples: int | None = None) -> Periodic
     outputs = {name: (a @ e, b @ e) for name, (a, b) in system.outputs.items()}
     mesh = system.meshes[0].cycle if system.single_pair and system.meshes[0].error_tables is None else None
     return PeriodicSystem(basis.mass, e.T @ damping @ e, e.T @ stiffness @ e, force @ e, system.period.period,
-                          basis.names, outputs, mesh)
+                          basis.names, outputs, mesh, face_check(system, e))

@@ -207,7 +207,7 @@ def _hbm(train: GearTrain, axis: str, dof: int | None, values: np.ndarray, order
          progress: bool) -> tuple[dict, np.ndarray, list[list[str]]]:
     """HBM over the common period at every value; mesh k's order j is the period's harmonic j n_k. With the
     Floquet multiplier of each orbit and a warning where it is unstable (:mod:`gearmj.hbm.stability`)."""
-    from gearmj.hbm import sweep_complex_harmonics
+    from gearmj.hbm import harmonic_sweep
     from gearmj.hbm.stability import orbit_stability
 
     first = train_builder(train, axis, dof)(values[0])
@@ -233,9 +233,13 @@ def _hbm(train: GearTrain, axis: str, dof: int | None, values: np.ndarray, order
             systems[value] = build(value)
         return systems[value]
 
-    table = sweep_complex_harmonics(dense, values, count, progress=progress)  # amplitudes and phases
+    balanced = harmonic_sweep(dense, values, count, progress=progress)
+    table = balanced.complex_harmonics  # amplitudes and phases
     by_mesh = {mesh.name: {name: amplitudes[:, n - 1::n][:, :orders] for name, amplitudes in table.items()}
                for mesh, n in zip(first.meshes, cycles)}
     stability = [orbit_stability(dense(value)) for value in values]
+    # the Floquet multiplier decides stability: the balance's own instability signs (Hill determinants) are left out,
+    # its tooth and face separation and convergence messages kept
+    kept = [[m for m in found if not m.startswith("parametric instability")] for found in balanced.messages]
     return (next(iter(by_mesh.values())) if len(by_mesh) == 1 else by_mesh,
-            np.array([rho for rho, _ in stability]), [messages for _, messages in stability])
+            np.array([rho for rho, _ in stability]), [found + messages for found, (_, messages) in zip(kept, stability)])

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gearmj.mesh import MeshCycle
+from gearmj.system.contact import FaceCheck
 
 
 @dataclass(frozen=True)
@@ -16,7 +17,8 @@ class PeriodicSystem:
     Between samples the coefficients are interpolated linearly in time (periodically). ``outputs``
     maps a harmonic output name to constant rows (a, b) with y = a.q + b.q'. ``mesh`` (optional) is the
     mesh cycle the system was assembled from; with the ``dte_m`` output it gives the pair loads N_i
-    and friction forces F_fi along a trajectory.
+    and friction forces F_fi along a trajectory; ``face`` (optional) the contact lines' line loads of its linear
+    12-DOF helical meshes along a periodic record.
     """
 
     mass: np.ndarray          # (n, n)
@@ -27,6 +29,7 @@ class PeriodicSystem:
     dof_names: tuple[str, ...]
     outputs: dict[str, tuple[np.ndarray, np.ndarray]]
     mesh: MeshCycle | None = None
+    face: FaceCheck | None = None   # the line loads of its linear 12-DOF helical meshes (HBM's face check)
 
     @property
     def size(self) -> int:

@@ -11,6 +11,8 @@ or a lumped train run); the lumped engine's event-located pair runs count their 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from gearmj.mesh.contact import coast_row, flank_loads_along
@@ -105,6 +107,29 @@ def lowest_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarra
     (the face lifts there: mesh.contact = "unilateral" models it)."""
     return {mesh.name: float(_slice_record(mesh, time, q, q_rate, roll)[3].min()) for mesh in system.meshes
             if mesh.kind == "helical" and not mesh.nonlinear and mesh.slices is not None}
+
+
+@dataclass(frozen=True)
+class FaceCheck:
+    """:func:`lowest_line_loads` of a system's linear 12-DOF helical meshes for a method that works on its dense
+    periodic form in the relative coordinates w (q = E w; the rigid rotation moves no mesh): harmonic balance."""
+
+    system: object            # the TrainSystem the periodic form was assembled from
+    expansion: np.ndarray     # (n, n_r) E
+    period: float             # s, the system's common period
+
+    def lowest(self, phase: np.ndarray, w: np.ndarray, w_rate: np.ndarray) -> dict[str, float]:
+        """{mesh: smallest line load (N/m)} along w, w' (K, n_r) at the fractions ``phase`` (K,) of the period: the
+        meshes' roll is taken at phase x the system's own period, so a system whose period was only scaled to another
+        speed (:func:`gearmj.lumped.sweep.scaled_periodic`, no transmission error) is checked at its positions."""
+        return lowest_line_loads(self.system, phase * self.period, w @ self.expansion.T, w_rate @ self.expansion.T)
+
+
+def face_check(system, expansion: np.ndarray) -> FaceCheck | None:
+    """The :class:`FaceCheck` of ``system`` (None without a linear 12-DOF helical mesh with slice tables)."""
+    if not any(m.kind == "helical" and not m.nonlinear and m.slices is not None for m in system.meshes):
+        return None
+    return FaceCheck(system, expansion, system.period.period)
 
 
 def helical_contact_block(mesh, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None,

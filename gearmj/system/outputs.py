@@ -138,6 +138,14 @@ def separation_warning(lowest_load: float) -> str:
             "no longer holds (contact loss is not modelled; set mesh.contact = \"unilateral\" to model it).")
 
 
+def face_separation_warnings(line_loads: dict[str, float]) -> list[str]:
+    """The warnings of the linear 12-DOF helical meshes whose smallest slice line load (N/m) ``line_loads`` is
+    negative (:func:`gearmj.system.contact.lowest_line_loads`)."""
+    return [f"face separation: a slice of mesh {mesh}'s contact lines reaches a line load of {lowest:.4g} N/m < 0; "
+            "the linear 12-DOF law lets that part of the face pull (set mesh.contact = \"unilateral\" to let it "
+            "lift)." for mesh, lowest in line_loads.items() if lowest < 0.0]
+
+
 def assumption_warnings(outputs: dict[str, np.ndarray], multiplier: float | None, h: float, f_max: float,
                         line_loads: dict[str, float] | None = None) -> list[str]:
     """Tooth separation (a pair load, or with ``line_loads`` of :func:`gearmj.system.contact.lowest_line_loads` a
@@ -149,11 +157,7 @@ def assumption_warnings(outputs: dict[str, np.ndarray], multiplier: float | None
         lowest = min(float(values.min()) for values in loads)
         if lowest < 0.0:
             warnings.append(separation_warning(lowest))
-    for mesh, lowest in (line_loads or {}).items():
-        if lowest < 0.0:
-            warnings.append(f"face separation: a slice of mesh {mesh}'s contact lines reaches a line load of "
-                            f"{lowest:.4g} N/m < 0; the linear 12-DOF law lets that part of the face pull (set "
-                            "mesh.contact = \"unilateral\" to let it lift).")
+    warnings += face_separation_warnings(line_loads or {})
     if multiplier is not None and multiplier > 1.0 + MULTIPLIER_TOLERANCE:
         warnings.append(f"parametric instability: largest Floquet multiplier |rho| = {multiplier:.6f} > 1; "
                         "the periodic solution is unstable and free vibration grows.")
