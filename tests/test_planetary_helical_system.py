@@ -217,7 +217,7 @@ def test_unsupported_options_are_refused(tmp_path, change, message):
 
 
 def test_a_helical_set_below_dof_12_is_refused():
-    with pytest.raises(ModelError, match="use solver.dof = 12"):
+    with pytest.raises(ModelError, match=r"runs at solver.dof = 12 \(--dof 12\), not 6"):
         compile_system(load_train(HELICAL), 6)
 
 

@@ -75,8 +75,6 @@ def test_run_holds_the_mean_thrust_and_parkers_rule():
     (['planetary.stage.ring_hand="left"'], "ring_hand = 'left' and planet_hand = 'right'"),
     (['planetary.stage.helix_angle="-20 deg"'], "give the angle positive"),
     (['planetary.stage.helix_angle="60 deg"'], r"outside \(0, 45\] deg"),
-    (['planetary.stage.planet.tangential_pin_errors=["5 um", "0 um", "0 um", "0 um"]'],
-     "pin position errors are not modelled in a helical set"),
 ])
 def test_inconsistent_helical_files_are_refused(setting, message):
     with pytest.raises(ModelError, match=message):

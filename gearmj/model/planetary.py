@@ -200,10 +200,6 @@ def check_helix(name: str, set_input: PlanetaryInput) -> None:
         raise ModelError(f"{prefix}.helix_angle = {math.degrees(set_input.helix_angle):.6g} deg: give the angle "
                          "positive and the planets' helix as hand = \"right\" or \"left\".")
     planet_hand(set_helix(set_input), prefix)
-    for key in ("radial_pin_errors", "tangential_pin_errors"):
-        if getattr(set_input.planet, key):
-            raise ModelError(f"{prefix}.planet.{key}: pin position errors are not modelled in a helical set yet; "
-                             "leave them out.")
     for key in ("axial_stiffness", "tilt_stiffness"):
         value = getattr(set_input.planet, key)
         if value is None or not (value > 0 and math.isfinite(value)):

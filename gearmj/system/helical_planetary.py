@@ -28,9 +28,10 @@ are joined to rigidly), ``<set>_<member>_x/_y/_z/_tx/_ty`` (absent when that sup
   frame's terms (:func:`gearmj.planetary.helical_lumped.gyroscopic_parts`).
 
 The parameters are those of the set's own six-DOF model (:func:`gearmj.planetary.helical_set.helical_parameters`),
-so the system equals it (consistency: tests/test_planetary_helical_system.py). Refused where the model is read or by
-:func:`gearmj.planetary.helical_system.check_set` (one sentence each): pin position errors, friction other than
-Coulomb's, mesh damping other than proportional. A scene (``laws=False``) compiles it with its laws.
+so the system equals it (consistency: tests/test_planetary_helical_system.py), plus the planets' pin position errors
+as the rest stretch of their radial and tangential pin springs (as the planar set's). Refused by
+:func:`gearmj.planetary.helical_system.check_set` (one sentence each): friction other than Coulomb's, mesh damping
+other than proportional. A scene (``laws=False``) compiles it with its laws.
 """
 
 from __future__ import annotations
@@ -136,7 +137,7 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
                                                 planet_index, AXES[:5], PLANET_AXES[:5])
     embed = planar_embedding(part.planets)
     rows = [(label, (embed @ row, k, c, offset)) for label, (row, k, c, offset)
-            in zip(bearing_labels(part), bearing_rows(params.planar))]
+            in zip(bearing_labels(part), bearing_rows(replace(params.planar, planet_errors=part.pin_errors)))]
     labels = [(m, axis) for m in CENTRAL for axis in CENTRAL_OUT]
     labels += [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in PIN_OUT]
     rows += [(label, (row, k, c, 0.0)) for label, (row, k, c) in zip(labels, out_of_plane_rows(params))]

@@ -177,10 +177,8 @@ def compile_set(train: GearTrain, part: PlanetaryPart, coordinates: list[Coordin
 
         return compile_helical_set(train, part, coordinates, stations, static)
     if part.pset.helix is not None:
-        raise ModelError(f"planetary.{part.name}: a helical set is not part of the train system yet at solver.dof = "
-                         f"{dof} (its members have six degrees of freedom: use solver.dof = 12 or --dof 12); gearmj "
-                         "run (both engines), compare, campbell, info and sweep (lumped) take it by itself "
-                         "(docs/planetary.md, helical sets).")
+        raise ModelError(f"planetary.{part.name}: a helical set's members have six degrees of freedom; it runs at "
+                         f"solver.dof = 12 (--dof 12), not {dof} (docs/planetary.md, helical sets).")
     index = {c.name: i for i, c in enumerate(coordinates)}
     size = len(coordinates)
     cycles = planetary_meshes(part.pset, part.geometry, static) if laws else None
