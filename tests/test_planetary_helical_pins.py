@@ -80,8 +80,9 @@ def test_a_floating_sun_equalises_three_helical_planets_only(tmp_path):
 def test_both_engines_carry_the_pin_error():
     """The bundled set with a 5 um tangential pin error on planet 1, frictionless: the mean normal load of every
     sun-planet mesh of the MuJoCo run (the pin's joint spring reference is the error) equals the lumped run's
-    (consistency of the engines: within 1e-5, MuJoCo's exact frame; asserted 1e-4), and planet 1 carries 3 % less than the opposite planet 3 (1825 against
-    1882 N), which carries 3 % less than planets 2 and 4 (1947 N, alike by symmetry)."""
+    (consistency of the engines: within 1e-5, MuJoCo's exact frame; asserted 1e-4), and planet 1 carries 3 % less
+    than the opposite planet 3 (1825 against 1882 N), which carries 3 % less than planets 2 and 4 (1947 N, alike by
+    symmetry)."""
     from gearmj.studies.run import RunOptions, run
 
     train = load_train(HELICAL, ['planetary.stage.planet.tangential_pin_errors=["5 um", "0 um", "0 um", "0 um"]',
