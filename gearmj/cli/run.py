@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+import re
 from pathlib import Path
 
 from gearmj.analysis.result import RunResult
@@ -10,6 +12,8 @@ from gearmj.cli.common import (add_command, add_outputs, at_least, emit, show_pr
                                write_outputs)
 from gearmj.errors import ModelError
 
+#: the name of a planetary set's mesh after its set's name (gearmj.system.planetary)
+SET_MESH = r"_(sun|ring)_planet\d+$"
 #: outputs shown in the text table of a pair, in order
 TEXT_OUTPUTS = ("dte_m", "xp_m", "yp_m", "zp_m", "fpbx_n", "fpby_n", "fpbz_n", "fgbx_n", "fgby_n", "fgbz_n")
 
@@ -68,26 +72,59 @@ def run(args) -> int:
 
 
 def text_report(result: RunResult) -> str:
-    """Human-readable summary: engine, Floquet multiplier and the first mesh harmonics (a train: per mesh, its DTE
-    and the bearing forces)."""
+    """Human-readable summary: engine, Floquet multiplier and the first mesh harmonics (a train: per mesh frequency,
+    the DTE of its meshes and the bearing forces; a planetary set's meshes share theirs, so the set has one table)."""
     multiplier = result.max_floquet_multiplier
     meshes = result.extra.get("meshes", [{"name": "mesh", "mesh_frequency_hz": result.mesh_frequency_hz}])
+    groups = _frequency_groups(meshes)
     if len(meshes) > 1:
-        head = ", ".join(f"mesh {m['name']} {m['mesh_frequency_hz']:.2f} Hz" for m in meshes)
+        head = ", ".join(f"{_group_label(g)} {g[0]['mesh_frequency_hz']:.2f} Hz" for g in groups)
     else:
         head = f"mesh frequency {result.mesh_frequency_hz:.2f} Hz"
     lines = [f"engine {result.engine}, {result.dof} DOF, {head}",
              f"max |Floquet multiplier| {multiplier:.6f}" if multiplier is not None else "Floquet: not computed"]
-    for mesh, table in result.mesh_harmonics().items():
+    tables = result.mesh_harmonics()
+    for group in groups:
+        names = [m["name"] for m in group if m["name"] in tables]
+        if not names:
+            continue
+        table = tables[names[0]]
         if len(meshes) > 1:
-            names = [f"{mesh}_dte_m"] + [n for n in table if n.endswith(("_fx_n", "_fy_n", "_fz_n"))]
-            lines.append(f"mesh {mesh} (orders of its mesh frequency):")
+            rows = {f"{m}_dte_m": tables[m][f"{m}_dte_m"] for m in names if f"{m}_dte_m" in tables[m]}
+            rows |= {n: v for n, v in table.items() if n.endswith(("_fx_n", "_fy_n", "_fz_n"))}
+            lines.append(f"{_group_label(group)} (orders of {'their' if len(names) > 1 else 'its'} mesh frequency):")
         else:
-            names = [n for n in TEXT_OUTPUTS if n in table] or [  # a helical planetary set's run
-                n for n in table if n.endswith(("_fx_n", "_fy_n", "_fz_n", "planet1_normal_n", "planet1_pin_mt_nm"))]
-        orders = min(5, len(table[names[0]]))
-        width = max(10, max(len(n) for n in names))
+            rows = {n: table[n] for n in TEXT_OUTPUTS if n in table} or {  # a helical planetary set's run
+                n: v for n, v in table.items()
+                if n.endswith(("_fx_n", "_fy_n", "_fz_n", "planet1_normal_n", "planet1_pin_mt_nm"))}
+        orders = min(5, len(next(iter(rows.values()))))
+        width = max(10, max(len(n) for n in rows))
         lines.append(f"{'output':>{width}} " + " ".join(f"{'n=' + str(k + 1):>11}" for k in range(orders)))
-        for name in names:
-            lines.append(f"{name:>{width}} " + " ".join(f"{v:11.4e}" for v in table[name][:orders]))
+        for name, values in rows.items():
+            lines.append(f"{name:>{width}} " + " ".join(f"{v:11.4e}" for v in values[:orders]))
     return "\n".join(lines)
+
+
+def _frequency_groups(meshes: list[dict]) -> list[list[dict]]:
+    """The meshes by mesh frequency, in order of first appearance: a mesh order of one frequency is the same
+    frequency for each of them, so one table of the shared outputs serves the group (a planetary set's meshes)."""
+    groups: list[list[dict]] = []
+    for mesh in meshes:
+        group = next((g for g in groups if math.isclose(g[0]["mesh_frequency_hz"], mesh["mesh_frequency_hz"],
+                                                        rel_tol=1e-12)), None)
+        if group is None:
+            groups.append([mesh])
+        else:
+            group.append(mesh)
+    return groups
+
+
+def _group_label(group: list[dict]) -> str:
+    """``mesh NAME``, ``set NAME (k meshes)`` for the meshes of one planetary set, else ``meshes A, B``."""
+    names = [m["name"] for m in group]
+    if len(names) == 1:
+        return f"mesh {names[0]}"
+    sets = {re.sub(SET_MESH, "", name) for name in names}
+    if len(sets) == 1 and all(re.search(SET_MESH, name) for name in names):
+        return f"set {sets.pop()} ({len(names)} meshes)"
+    return "meshes " + ", ".join(names)
