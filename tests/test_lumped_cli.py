@@ -68,3 +68,18 @@ def test_timestep_beyond_rk4_stability_exits_2(capsys, engine):
     # the lumped engine rounds steps up to multiples of the 16 table samples: h = t_c/16 = 150 us, still unstable
     assert main(argv) == 2
     assert "RK4 diverges" in capsys.readouterr().err
+
+
+def test_run_text_has_one_table_per_mesh_frequency():
+    """The text report groups meshes by mesh frequency (a mesh order of one frequency is the same frequency for each
+    mesh, so the shared outputs' harmonics are one table): a planetary set's eight meshes under one label, a
+    parallel stage alone, two stages that happen to share a frequency by their names."""
+    from gearmj.cli.run import _frequency_groups, _group_label
+
+    meshes = [{"name": "stage2", "mesh_frequency_hz": 259.26}]
+    meshes += [{"name": f"stage1_{c}_planet{n}", "mesh_frequency_hz": 1037.04} for n in range(1, 5)
+               for c in ("sun", "ring")]
+    groups = _frequency_groups(meshes + [{"name": "stage3", "mesh_frequency_hz": 259.26}])
+    assert [len(g) for g in groups] == [2, 8]
+    assert [_group_label(g) for g in groups] == ["meshes stage2, stage3", "set stage1 (8 meshes)"]
+    assert _group_label(groups[1][:1]) == "mesh stage1_sun_planet1"
