@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from gearmj.lumped.piece_moments import blend_columns
 from gearmj.system import Reduction, TrainSystem
 from gearmj.system.matrices import constant_matrices, spur_node_loads
 
@@ -103,18 +104,35 @@ def coefficient_columns(system: TrainSystem, basis: Reduction, times: np.ndarray
     base[r:2 * r, :r] = -weighted @ stiffness @ e
     base[r:2 * r, r:2 * r] = -weighted @ damping @ e
     base[r:2 * r, -1] = weighted @ system.lumped_loads
-    columns = np.empty((3, len(system.meshes), len(times), r))     # K, C, F columns of every mesh at the times
-    rows = np.zeros((len(system.meshes), r))
-    for m, mesh in enumerate(system.meshes):
-        rows[m], lifted, rate_part = _lifted_law(mesh, basis, weighted)
-        x = (mesh.roll_speed * times + mesh.roll_offset) / mesh.table_pitch * mesh.nodes
-        j0 = np.floor(x).astype(np.int64) % mesh.nodes
-        w = (x - np.floor(x))[None, :, None]
-        j1 = (j0 + 1) % mesh.nodes
-        columns[:2, m] = (1.0 - w) * lifted[:2, j0] + w * lifted[:2, j1]
-        force = lifted[2] + mesh.roll_speed * rate_part
-        columns[2, m] = (1.0 - w[0]) * force[j0] + w[0] * force[j1]
+    rows, lifted, rate, nodes = _stacked_laws(system, basis, weighted)
+    meshes = system.meshes
+    columns = np.empty((3, len(meshes), len(times), r))     # K, C, F columns of every mesh at the times
+    blend_columns(lifted, rate, nodes, np.array([mesh.roll_speed for mesh in meshes], dtype=float),
+                  np.array([mesh.roll_offset for mesh in meshes], dtype=float),
+                  np.array([mesh.table_pitch for mesh in meshes], dtype=float), times, columns)
     return Coefficients(base, rows, columns)
+
+
+#: the last stack of lifted laws (:func:`_stacked_laws`): (the laws it holds, the stack)
+_STACKED: list = []
+
+
+def _stacked_laws(system: TrainSystem, basis: Reduction, weighted: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(rows (M, r), lifted (M, 3, P_max, r), rate parts (M, P_max, r), nodes (M,)): the laws of
+    :func:`_lifted_law` of every mesh, stacked for :func:`gearmj.lumped.piece_moments.blend_columns` (padded to the
+    largest table); kept while every mesh's kept law is the same object (a speed sweep stacks them once)."""
+    laws = [_lifted_law(mesh, basis, weighted) for mesh in system.meshes]
+    if _STACKED and len(_STACKED[0]) == len(laws) and all(a is b for a, b in zip(_STACKED[0], laws)):
+        return _STACKED[1]
+    nodes = np.array([law[1].shape[1] for law in laws], dtype=np.int64)
+    r = laws[0][0].shape[0]
+    lifted, rate = np.zeros((len(laws), 3, nodes.max(), r)), np.zeros((len(laws), nodes.max(), r))
+    for m, (_, law, part) in enumerate(laws):
+        lifted[m, :, :nodes[m]], rate[m, :nodes[m]] = law, part
+    stack = (np.array([law[0] for law in laws]), lifted, rate, nodes)
+    _STACKED[:] = [laws, stack]
+    return stack
 
 
 #: the lifted law of every mesh last seen, by mesh name and reduction (:func:`_lifted_law`)

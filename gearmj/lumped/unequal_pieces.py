@@ -18,6 +18,7 @@ import numpy as np
 
 from gearmj.lumped.magnus import (SIXTH_ORDER_REACH, Coefficients, MagnusMap, _balance, _exponentials, _map, _product,
                                   coefficient_columns, magnus_pieces)
+from gearmj.lumped.piece_moments import group_moments, piece_change
 from gearmj.system import Reduction, TrainSystem
 
 #: largest h omega_max of a joined group (omega_max the spectral radius of A(0))
@@ -43,11 +44,12 @@ def interval_map(system: TrainSystem, basis: Reduction, length: float, step: flo
     pieces, cells = magnus_pieces(system, length, step)
     h = length / pieces
     coefficients = coefficient_columns(system, basis, h * np.arange(pieces + 1))
-    start = coefficients.assemble(coefficients.columns[:, :, :1])[0, :-1, :-1]
+    augmented = coefficients.assemble(coefficients.columns[:, :, :1])[0]
+    start = augmented[:-1, :-1]
     if precision == np.float32:  # pieces joined where the coefficients barely change
         r = start.shape[0] // 2  # omega_max from the undamped stiffness block (light damping: within ~1 %)
         rate = math.sqrt(np.abs(np.linalg.eigvals(start[r:, :r])).max())
-        return grouped_map(coefficients, length, _longest(MERGE_REACH / (h * rate)), precision)
+        return grouped_map(coefficients, length, _longest(MERGE_REACH / (h * rate)), precision, augmented)
     ends = coefficients.assemble()
     if (pieces // cells) % 2 == 0 and 2 * h * np.abs(np.linalg.eigvals(start)).max() <= SIXTH_ORDER_REACH:
         return _map(ends[::2], coefficients, length, 6, precision)
@@ -69,23 +71,8 @@ def piece_groups(change: np.ndarray, longest: int) -> list[tuple[int, int]]:
     return groups
 
 
-def _aligned_sums(values: np.ndarray, starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
-    """(G, ...): the sums of ``values`` (k, ...) over the groups of :func:`piece_groups` (aligned: a group of 2^l
-    pieces starts at a multiple of 2^l), from the pairwise sums level by level."""
-    levels = [values]
-    while len(levels) <= math.log2(counts.max()):
-        last = levels[-1]
-        if len(last) % 2:
-            last = np.concatenate([last, np.zeros_like(last[:1])])
-        levels.append(last[0::2] + last[1::2])
-    out = np.empty((len(starts),) + values.shape[1:])
-    for level, part in enumerate(levels):
-        chosen = np.flatnonzero(counts == 2 ** level)
-        out[chosen] = part[starts[chosen] >> level]
-    return out
-
-
-def grouped_map(coefficients: Coefficients, length: float, longest: int, precision=np.float32) -> MagnusMap:
+def grouped_map(coefficients: Coefficients, length: float, longest: int, precision=np.float32,
+                start: np.ndarray | None = None) -> MagnusMap:
     """The fourth-order map on unequal pieces: the equal pieces of ``coefficients`` joined by :func:`piece_groups`,
     each group's Omega = a_1 + [a_2, a_1] / 12 from the exact moments of the coefficients, piecewise linear over the
     group of length H: a_1 = int A dt, a_2 = (12 / H) int (t - t_mid) A dt (for one piece a_1 = h (A_0 + A_1) / 2,
@@ -95,29 +82,14 @@ def grouped_map(coefficients: Coefficients, length: float, longest: int, precisi
     columns = coefficients.columns                               # (3, M, k + 1, r)
     k = columns.shape[2] - 1
     h = length / k
-    change = np.abs(np.diff(columns, axis=2)).sum(axis=3)        # (3, M, k)
-    change[:2] *= np.abs(coefficients.rows).sum(axis=1)[None, :, None]
-    change = change.sum(axis=1)
-    top = change.max(axis=1, keepdims=True)
-    groups = piece_groups((change / np.where(top > 0, top, 1.0)).max(axis=0), longest)
-    starts = np.array([first for first, _ in groups])
-    counts = np.array([count for _, count in groups])
-    ends = np.append(starts, k)
-    flat = columns.transpose(2, 0, 1, 3).reshape(k + 1, -1)      # (k + 1, 3 M r)
-    sums = flat[:-1] + flat[1:]                                   # A_j + A_j+1 per piece (columns)
-    plain = _aligned_sums(sums, starts, counts)                   # per group
-    weighted = _aligned_sums(sums * (np.arange(k) + 0.5)[:, None], starts, counts)
-    middle = (starts + 0.5 * counts)[:, None]                     # the group's midpoint in pieces
-    # a_1 / count: the trapezoid on every piece; a_2: (6 / count) sum (t_j - t_mid) (A_j + A_j+1) + h (A_end -
-    # A_start) / count, t_j the piece midpoints
-    mean = plain * (0.5 * h / counts[:, None])
-    slope = (6.0 * h * (weighted - middle * plain) + h * (flat[ends[1:]] - flat[starts])) / counts[:, None]
-    shape = (len(groups),) + columns.shape[:2] + columns.shape[3:]
-    moments = np.stack([mean.reshape(shape), slope.reshape(shape)])
-    scale = _balance(coefficients.assemble(columns[:, :, :1])[0])
-    first = coefficients.assemble(moments[0].transpose(1, 2, 0, 3), h, scale, precision)      # a_1 / count
+    groups = piece_groups(piece_change(columns, coefficients.rows), longest)
+    starts = np.array([first for first, _ in groups], dtype=np.int64)
+    counts = np.array([count for _, count in groups], dtype=np.int64)
+    scale = _balance(coefficients.assemble(columns[:, :, :1])[0] if start is None else start)
     r = coefficients.rows.shape[1]
-    second = coefficients.assemble(moments[1].transpose(1, 2, 0, 3), 0.0, scale, precision)[:, r:2 * r]  # a_2
+    first = np.empty((len(groups), 2 * r + 1, 2 * r + 1), dtype=precision)          # a_1 / count
+    second = np.empty((len(groups), r, 2 * r + 1), dtype=precision)                 # a_2's rows r..2r-1
+    group_moments(columns, starts, counts, coefficients.base, coefficients.rows, scale, h, first, second)
     omega = first[:, :, r:2 * r] @ second                        # a_1 a_2 / count (a_2's rows r..2r-1 only)
     omega *= -1.0 / 12.0
     omega[:, r:2 * r] += (second @ first) / 12.0                  # + a_2 a_1 / count

@@ -1,0 +1,115 @@
+"""Compiled passes of the Magnus map's coefficients (:mod:`gearmj.lumped.magnus`,
+:mod:`gearmj.lumped.unequal_pieces`): every mesh's K, C, F columns blended between its table nodes at a set of times,
+the coefficient change of every equal piece, and the balanced moments of the groups of joined pieces assembled from
+the meshes' rank-one parts.
+
+The arithmetic is that of the numpy forms they replace (the blend bit for bit; the moments to the round-off of their
+sums), in one pass over the columns instead of (pieces + 1) x 3 x meshes x r temporaries and dense assemblies:
+0.05-0.2 ms per map against ~2 ms.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from gearmj.jit import njit
+
+
+@njit(cache=True)
+def blend_columns(lifted, rate, nodes, speeds, offsets, pitches, times, out):
+    """``out`` (3, M, T, r): the K, C, F columns of every mesh at ``times`` (T,), blended linearly between the table
+    nodes x = (roll speed t + roll offset) / table pitch * nodes: ``lifted`` (M, 3, P_max, r) the columns at the nodes
+    with F at zero roll speed, ``rate`` (M, P_max, r) F's part per unit roll speed, ``nodes`` (M,) each mesh's P."""
+    r = lifted.shape[3]
+    for m in range(lifted.shape[0]):
+        count = nodes[m]
+        speed = speeds[m]
+        for i in range(times.shape[0]):
+            x = (speed * times[i] + offsets[m]) / pitches[m] * count
+            below = math.floor(x)
+            w = x - below
+            j0 = int(below) % count
+            j1 = (j0 + 1) % count
+            for c in range(2):
+                for a in range(r):
+                    out[c, m, i, a] = (1.0 - w) * lifted[m, c, j0, a] + w * lifted[m, c, j1, a]
+            for a in range(r):
+                out[2, m, i, a] = ((1.0 - w) * (lifted[m, 2, j0, a] + speed * rate[m, j0, a])
+                                   + w * (lifted[m, 2, j1, a] + speed * rate[m, j1, a]))
+
+
+@njit(cache=True)
+def piece_change(columns, rows):
+    """(k,): the coefficient change of every equal piece between the k + 1 ends of ``columns`` (3, M, k + 1, r):
+    per kind (K, C, F), sum over meshes and entries of |column change| (K and C weighted by sum |row|), divided by
+    the kind's largest over the pieces; the largest of the three kinds."""
+    kinds, meshes, ends, r = columns.shape
+    weights = np.abs(rows).sum(axis=1)
+    change = np.zeros((kinds, ends - 1))
+    for c in range(kinds):
+        for m in range(meshes):
+            weight = weights[m] if c < 2 else 1.0
+            for j in range(ends - 1):
+                total = 0.0
+                for a in range(r):
+                    total += abs(columns[c, m, j + 1, a] - columns[c, m, j, a])
+                change[c, j] += total * weight
+    out = np.zeros(ends - 1)
+    for c in range(kinds):
+        top = change[c].max()
+        top = top if top > 0 else 1.0
+        for j in range(ends - 1):
+            out[j] = max(out[j], change[c, j] / top)
+    return out
+
+
+@njit(cache=True)
+def group_moments(columns, starts, counts, base, rows, scale, h, first, second):
+    """The balanced moments of every group of joined equal pieces (:func:`gearmj.lumped.unequal_pieces.grouped_map`):
+    ``first`` (G, m + 1, m + 1) = D^-1 a_1 D / count with a_1 = int A dt, ``second`` (G, r, m + 1) the acceleration rows
+    r..2r-1 of D^-1 a_2 D with a_2 = (12 / H) int (t - t_mid) A dt (its other rows are zero), D = diag(``scale``), for
+    the coefficients piecewise linear between the ends of the pieces of length ``h``: ``columns`` (3, M, k + 1, r) the
+    meshes' columns at the ends, ``base`` (m + 1, m + 1) the constant part, ``rows`` (M, r) the meshes' rows. Per
+    group of n pieces from s (midpoint t_mid = s + n / 2 pieces, S_j = A_j + A_j+1): a_1 / n = h / (2 n) sum S_j and
+    a_2 / n = (6 h sum (j + 1/2 - t_mid) S_j + h (A_s+n - A_s)) / n."""
+    kinds, meshes, _, r = columns.shape
+    size, groups = base.shape[0], starts.shape[0]
+    parts = np.zeros((kinds * meshes, size))   # the rank-one parts' rows, balanced, by kind (K: q, C: q', F: 1)
+    for m in range(meshes):
+        for j in range(r):
+            parts[m, j] = rows[m, j] * scale[j]
+            parts[meshes + m, r + j] = rows[m, j] * scale[r + j]
+        parts[2 * meshes + m, 2 * r] = scale[2 * r]
+    mean = np.empty((groups, r, kinds * meshes))
+    slope = np.empty((groups, r, kinds * meshes))
+    plain = np.empty(r)
+    weighted = np.empty(r)
+    for g in range(groups):
+        s, n = starts[g], counts[g]
+        middle = s + 0.5 * n
+        for c in range(kinds):
+            for m in range(meshes):
+                plain[:] = 0.0
+                weighted[:] = 0.0
+                for j in range(s, s + n):
+                    for a in range(r):
+                        both = columns[c, m, j, a] + columns[c, m, j + 1, a]
+                        plain[a] += both
+                        weighted[a] += (j + 0.5 - middle) * both
+                for a in range(r):
+                    mean[g, a, c * meshes + m] = plain[a] * (0.5 * h / n)
+                    slope[g, a, c * meshes + m] = (6.0 * h * weighted[a]
+                                                   + h * (columns[c, m, s + n, a] - columns[c, m, s, a])) / n
+    rank_first = np.dot(mean.reshape(groups * r, kinds * meshes), parts).reshape(groups, r, size)
+    rank_second = np.dot(slope.reshape(groups * r, kinds * meshes), parts).reshape(groups, r, size)
+    for g in range(groups):
+        for i in range(size):
+            own = i - r
+            for j in range(size):
+                value = h * base[i, j] * (scale[j] / scale[i])
+                if 0 <= own < r:
+                    value += rank_first[g, own, j] / scale[i]
+                    second[g, own, j] = rank_second[g, own, j] / scale[i]
+                first[g, i, j] = value
