@@ -75,18 +75,24 @@ def group_moments(columns, starts, counts, base, rows, scale, h, first, second):
     group of n pieces from s (midpoint t_mid = s + n / 2 pieces, S_j = A_j + A_j+1): a_1 / n = h / (2 n) sum S_j and
     a_2 / n = (6 h sum (j + 1/2 - t_mid) S_j + h (A_s+n - A_s)) / n."""
     kinds, meshes, _, r = columns.shape
-    size, groups = base.shape[0], starts.shape[0]
-    parts = np.zeros((kinds * meshes, size))   # the rank-one parts' rows, balanced, by kind (K: q, C: q', F: 1)
+    size = base.shape[0]
+    inverse = 1.0 / scale
+    balanced = np.empty((size, size))
+    for i in range(size):
+        for j in range(size):
+            balanced[i, j] = h * base[i, j] * (scale[j] * inverse[i])
+    parts = np.zeros((meshes, size))      # every mesh's row, balanced, on q (K) and on q' (C)
     for m in range(meshes):
         for j in range(r):
             parts[m, j] = rows[m, j] * scale[j]
-            parts[meshes + m, r + j] = rows[m, j] * scale[r + j]
-        parts[2 * meshes + m, 2 * r] = scale[2 * r]
-    mean = np.empty((groups, r, kinds * meshes))
-    slope = np.empty((groups, r, kinds * meshes))
+            parts[m, r + j] = rows[m, j] * scale[r + j]
+    mean = np.empty((kinds, meshes, r))
+    slope = np.empty((kinds, meshes, r))
     plain = np.empty(r)
     weighted = np.empty(r)
-    for g in range(groups):
+    row_first = np.empty(size)
+    row_second = np.empty(size)
+    for g in range(starts.shape[0]):
         s, n = starts[g], counts[g]
         middle = s + 0.5 * n
         for c in range(kinds):
@@ -99,17 +105,24 @@ def group_moments(columns, starts, counts, base, rows, scale, h, first, second):
                         plain[a] += both
                         weighted[a] += (j + 0.5 - middle) * both
                 for a in range(r):
-                    mean[g, a, c * meshes + m] = plain[a] * (0.5 * h / n)
-                    slope[g, a, c * meshes + m] = (6.0 * h * weighted[a]
-                                                   + h * (columns[c, m, s + n, a] - columns[c, m, s, a])) / n
-    rank_first = np.dot(mean.reshape(groups * r, kinds * meshes), parts).reshape(groups, r, size)
-    rank_second = np.dot(slope.reshape(groups * r, kinds * meshes), parts).reshape(groups, r, size)
-    for g in range(groups):
+                    mean[c, m, a] = plain[a] * (0.5 * h / n)
+                    slope[c, m, a] = (6.0 * h * weighted[a] + h * (columns[c, m, s + n, a] - columns[c, m, s, a])) / n
         for i in range(size):
-            own = i - r
+            if i < r or i == 2 * r:
+                for j in range(size):
+                    first[g, i, j] = balanced[i, j]
+        for i in range(r):   # the acceleration rows: the base plus the meshes' rank-one parts
+            row_first[:] = 0.0
+            row_second[:] = 0.0
+            for m in range(meshes):
+                for c, lo in ((0, 0), (1, r)):
+                    mf, ms = mean[c, m, i], slope[c, m, i]
+                    for j in range(lo, lo + r):
+                        row_first[j] += mf * parts[m, j]
+                        row_second[j] += ms * parts[m, j]
+                row_first[2 * r] += mean[2, m, i] * scale[2 * r]
+                row_second[2 * r] += slope[2, m, i] * scale[2 * r]
+            factor = inverse[r + i]
             for j in range(size):
-                value = h * base[i, j] * (scale[j] / scale[i])
-                if 0 <= own < r:
-                    value += rank_first[g, own, j] / scale[i]
-                    second[g, own, j] = rank_second[g, own, j] / scale[i]
-                first[g, i, j] = value
+                first[g, r + i, j] = balanced[r + i, j] + row_first[j] * factor
+                second[g, i, j] = row_second[j] * factor
