@@ -57,10 +57,22 @@ def kernel_system(system: TrainSystem, phase: str = "nominal", torques: np.ndarr
     """Pack ``system`` for the kernel; ``phase`` as :func:`gearmj.system.compiled.pack_meshes`, ``torques`` (n,)
     replaces the system's constant loads (a run-up's base loads); ``basis``: its ready reduction, if the caller has
     it (the rigid rotation of a turning carrier)."""
-    stiffness, damping = constant_matrices(system)
+    stiffness, damping = constant_parts(system)
     torques = system.lumped_loads if torques is None else torques
     return KernelSystem(system, 1.0 / system.mass, _csr(stiffness), _csr(damping), np.asarray(torques, dtype=float),
                         _packed(system, phase), rigid_hold(system, basis))
+
+
+#: the last system's constant springs and dampers (:func:`constant_parts`): [system, (K0, C0)]
+_LAST_CONSTANTS: list = []
+
+
+def constant_parts(system: TrainSystem) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`gearmj.system.matrices.constant_matrices` of ``system``, kept for the last system (the kernel's packing
+    and the Magnus map's coefficients of one shooting read them both); not to be modified."""
+    if not (_LAST_CONSTANTS and _LAST_CONSTANTS[0] is system):
+        _LAST_CONSTANTS[:] = [system, constant_matrices(system)]
+    return _LAST_CONSTANTS[1]
 
 
 #: the last packing of linear spur meshes (:func:`_packed`): (the fields it read, the packing)

@@ -33,9 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from gearmj.lumped.piece_moments import blend_columns
+from gearmj.lumped.piece_moments import blend_columns, carry_states
 from gearmj.system import Reduction, TrainSystem
-from gearmj.system.matrices import constant_matrices, spur_node_loads
+from gearmj.system.matrices import spur_node_loads
 
 #: at most this many of the caller's RK4 steps per fourth-order Magnus piece (at 40 steps per period of the highest
 #: mode: h omega <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the
@@ -83,21 +83,15 @@ class Coefficients:
         out[:, r:2 * r, -1] += columns[2].sum(axis=0) * (scale[-1] * inverse)
         return out
 
-    def apply(self, states: np.ndarray) -> np.ndarray:
-        """(T, m): A(t_k) w_k of the homogeneous part for the states ``states`` (T, m) at the times."""
-        r = self.rows.shape[1]
-        out = states @ self.base[:-1, :-1].T
-        q, q_rate = states[:, :r] @ self.rows.T, states[:, r:] @ self.rows.T     # (T, M) the deflections
-        out[:, r:] += np.einsum("mtr,tm->tr", self.columns[0], q) + np.einsum("mtr,tm->tr", self.columns[1], q_rate)
-        return out
-
 
 def coefficient_columns(system: TrainSystem, basis: Reduction, times: np.ndarray) -> Coefficients:
     """The augmented coefficients at ``times`` (module docstring), by mesh."""
     e, inverse_mass = basis.expansion, 1.0 / system.mass
     weighted = basis.projection * inverse_mass          # G M^-1
     r = e.shape[1]
-    stiffness, damping = constant_matrices(system)
+    from gearmj.lumped.kernel import constant_parts
+
+    stiffness, damping = constant_parts(system)
     times = np.asarray(times, dtype=float)
     base = np.zeros((2 * r + 1, 2 * r + 1))
     base[:r, r:2 * r] = np.eye(r)
@@ -193,19 +187,11 @@ class MagnusMap:
         """(k per_piece + 1, m): the homogeneous state from ``start`` at ``per_piece`` equal sub-steps of every
         piece: the piece maps at the ends, cubic Hermite interpolation with w' = A w in between (error about
         (h omega)^4 / 384 of the fastest content)."""
-        m = len(start)
-        y = np.zeros((len(self.pieces) + 1, m + 1), dtype=self.pieces.dtype)
-        y[0, :m] = start / self.scale[:m]
-        for k, piece in enumerate(self.pieces):
-            y[k + 1] = piece @ y[k]
-        ends = y[:, :m] * self.scale[:m]
-        slopes = self.coefficients.apply(ends)                               # dw/dt per unit time
-        h = self.length / len(self.pieces)
-        s = np.arange(per_piece)[:, None] / per_piece
-        basis = (2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2)
-        inner = (basis[0] * ends[:-1, None] + (h * basis[1]) * slopes[:-1, None] + basis[2] * ends[1:, None]
-                 + (h * basis[3]) * slopes[1:, None]).reshape(-1, m)
-        return np.vstack([inner, ends[-1:]])
+        out = np.empty((len(self.pieces) * per_piece + 1, len(start)))
+        coefficients = self.coefficients
+        carry_states(self.pieces, start, self.scale, coefficients.base, coefficients.rows, coefficients.columns,
+                     self.length / len(self.pieces), per_piece, out)
+        return out
 
 
 def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int, order: int = 4

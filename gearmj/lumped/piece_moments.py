@@ -126,3 +126,52 @@ def group_moments(columns, starts, counts, base, rows, scale, h, first, second):
             for j in range(size):
                 first[g, r + i, j] = balanced[r + i, j] + row_first[j] * factor
                 second[g, i, j] = row_second[j] * factor
+
+
+@njit(cache=True)
+def carry_states(pieces, start, scale, base, rows, columns, h, per_piece, out):
+    """``out`` (k per_piece + 1, m): the homogeneous state from ``start`` (m,) stepped by the balanced piece maps
+    ``pieces`` (k, m + 1, m + 1) (w_bal = w / ``scale``) to the piece ends, cubic Hermite at ``per_piece`` equal
+    sub-steps of every piece in between, with the slopes w' = A w at the ends (A from ``base`` (m + 1, m + 1),
+    ``rows`` (M, r) and the meshes' K, C ``columns`` (3, M, k + 1, r) at the ends; :class:`gearmj.lumped.magnus.
+    Coefficients`)."""
+    count, m = pieces.shape[0], start.shape[0]
+    meshes, r = rows.shape
+    state = np.zeros(m + 1)
+    stepped = np.empty(m + 1)
+    ends = np.empty((count + 1, m))
+    slopes = np.empty((count + 1, m))
+    for a in range(m):
+        state[a] = start[a] / scale[a]
+    for i in range(count + 1):
+        if i > 0:
+            for a in range(m + 1):
+                total = 0.0
+                for b in range(m + 1):
+                    total += pieces[i - 1, a, b] * state[b]
+                stepped[a] = total
+            state[:] = stepped
+        for a in range(m):
+            ends[i, a] = state[a] * scale[a]
+        for a in range(m):
+            total = 0.0
+            for b in range(m):
+                total += base[a, b] * ends[i, b]
+            slopes[i, a] = total
+        for mesh in range(meshes):
+            deflection = 0.0
+            rate = 0.0
+            for b in range(r):
+                deflection += rows[mesh, b] * ends[i, b]
+                rate += rows[mesh, b] * ends[i, r + b]
+            for a in range(r):
+                slopes[i, r + a] += columns[0, mesh, i, a] * deflection + columns[1, mesh, i, a] * rate
+    for p in range(per_piece):
+        s = p / per_piece
+        b0, b1 = 2 * s ** 3 - 3 * s ** 2 + 1, h * (s ** 3 - 2 * s ** 2 + s)
+        b2, b3 = -2 * s ** 3 + 3 * s ** 2, h * (s ** 3 - s ** 2)
+        for i in range(count):
+            for a in range(m):
+                out[i * per_piece + p, a] = b0 * ends[i, a] + b1 * slopes[i, a] + b2 * ends[i + 1, a] + b3 * slopes[i + 1, a]
+    for a in range(m):
+        out[count * per_piece, a] = ends[count, a]

@@ -194,13 +194,14 @@ def _preconditioned_orbit(kernel, problem: _Boundary, magnus: MagnusMap, restric
     :data:`CORRECTION_LIMIT` of |a|, else GMRES on kernel runs; None when GMRES stalls."""
     whole = restrict is None   # the unknowns are the whole reduced state (else its subspace ``restrict``)
     jacobian = magnus.jacobian if whole else restrict.T @ magnus.jacobian @ restrict
-    factors = scipy.linalg.lu_factor(problem.target - jacobian)
-    unknowns = scipy.linalg.lu_solve(factors, magnus.particular if whole else restrict.T @ magnus.particular)
+    factors = scipy.linalg.lu_factor(problem.target - jacobian, check_finite=False)
+    unknowns = scipy.linalg.lu_solve(factors, magnus.particular if whole else restrict.T @ magnus.particular,
+                                     check_finite=False)
     states = _run(kernel, problem, unknowns, 1.0)
     residual = problem.left @ states[-1] - problem.target @ unknowns
     if not np.all(np.isfinite(residual)):
         return None
-    correction = scipy.linalg.lu_solve(factors, residual)
+    correction = scipy.linalg.lu_solve(factors, residual, check_finite=False)
     per_piece, rest = divmod(problem.steps, len(magnus.pieces))
     if not rest and np.linalg.norm(correction) <= CORRECTION_LIMIT * np.linalg.norm(unknowns):
         # kept in the shooting subspace (in phase: Fix(S), which the single-precision pieces leave by ~1e-7)
