@@ -115,11 +115,13 @@ def group_moments(columns, starts, counts, base, rows, scale, h, first, second):
             row_first[:] = 0.0
             row_second[:] = 0.0
             for m in range(meshes):
-                for c, lo in ((0, 0), (1, r)):
-                    mf, ms = mean[c, m, i], slope[c, m, i]
-                    for j in range(lo, lo + r):
-                        row_first[j] += mf * parts[m, j]
-                        row_second[j] += ms * parts[m, j]
+                stiffness_first, stiffness_second = mean[0, m, i], slope[0, m, i]
+                damping_first, damping_second = mean[1, m, i], slope[1, m, i]
+                for j in range(r):
+                    row_first[j] += stiffness_first * parts[m, j]
+                    row_second[j] += stiffness_second * parts[m, j]
+                    row_first[r + j] += damping_first * parts[m, r + j]
+                    row_second[r + j] += damping_second * parts[m, r + j]
                 row_first[2 * r] += mean[2, m, i] * scale[2 * r]
                 row_second[2 * r] += slope[2, m, i] * scale[2 * r]
             factor = inverse[r + i]

@@ -95,13 +95,12 @@ def grouped_map(coefficients: Coefficients, length: float, longest: int, precisi
     omega[:, r:2 * r] += (second @ first) / 12.0                  # + a_2 a_1 / count
     omega += first                                               # every piece's share Omega / count
     parts = _exponentials(omega)
-    carry = np.repeat(parts, counts, axis=0)
-    maps = parts
+    carry = np.repeat(parts, counts, axis=0)                     # a copy: ``parts`` is squared in place below
     for level in range(1, int(round(math.log2(counts.max()))) + 1):   # exp(Omega) = exp(Omega / count)^count
         joined = np.flatnonzero(counts >= 2 ** level)
-        maps = maps.copy() if level == 1 else maps
-        maps[joined] = maps[joined] @ maps[joined]
-    total = _product(maps).astype(float) * scale[:, None] / scale[None, :]
+        squared = parts[joined]
+        parts[joined] = np.matmul(squared, squared)
+    total = _product(parts).astype(float) * scale[:, None] / scale[None, :]
     return MagnusMap(total[:-1, :-1], total[:-1, -1], carry, coefficients, scale, length)
 
 
