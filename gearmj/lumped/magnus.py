@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from gearmj.lumped.piece_moments import blend_columns, carry_states
+from gearmj.lumped.piece_moments import blend_columns, carry_states, drop_small
 from gearmj.system import Reduction, TrainSystem
 from gearmj.system.matrices import spur_node_loads
 
@@ -267,8 +267,7 @@ def _exponentials(omega: np.ndarray) -> np.ndarray:
     """exp of every matrix of the stack (k, m, m): Taylor to degree 8 in Paterson-Stockmeyer form after scaling to
     a 1-norm <= 1/2 (truncation 0.5^9 / 9! = 5e-9 relative), then squaring. Entries below 1e-12 of the largest are
     dropped: their powers would be subnormal single-precision numbers, which make the products several times slower."""
-    omega[np.abs(omega) < 1e-12 * np.abs(omega).max()] = 0.0  # no subnormals (``omega`` is overwritten)
-    norm = float(np.abs(omega).sum(axis=1).max())
+    norm = drop_small(omega)  # no subnormals (``omega`` is overwritten)
     squarings = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
     a = omega
     a *= 2.0 ** -squarings

@@ -177,3 +177,24 @@ def carry_states(pieces, start, scale, base, rows, columns, h, per_piece, out):
                 out[i * per_piece + p, a] = b0 * ends[i, a] + b1 * slopes[i, a] + b2 * ends[i + 1, a] + b3 * slopes[i + 1, a]
     for a in range(m):
         out[count * per_piece, a] = ends[count, a]
+
+
+@njit(cache=True)
+def drop_small(omega):
+    """Set the entries of the stack ``omega`` (k, m, m) below 1e-12 of its largest |entry| to zero (in its own
+    precision, as numpy compares them) and return the largest 1-norm (column sum of |entries|) of its matrices."""
+    top = np.abs(omega).max()
+    threshold = omega.dtype.type(1e-12) * top
+    norm = 0.0
+    column = np.empty(omega.shape[2])
+    for g in range(omega.shape[0]):
+        column[:] = 0.0
+        for i in range(omega.shape[1]):
+            for j in range(omega.shape[2]):
+                value = abs(omega[g, i, j])
+                if value < threshold:
+                    omega[g, i, j] = 0.0
+                else:
+                    column[j] += value
+        norm = max(norm, column.max())
+    return norm
