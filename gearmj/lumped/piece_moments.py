@@ -72,8 +72,8 @@ def group_moments(columns, starts, counts, base, rows, scale, h, first, second):
     r..2r-1 of D^-1 a_2 D with a_2 = (12 / H) int (t - t_mid) A dt (its other rows are zero), D = diag(``scale``), for
     the coefficients piecewise linear between the ends of the pieces of length ``h``: ``columns`` (3, M, k + 1, r) the
     meshes' columns at the ends, ``base`` (m + 1, m + 1) the constant part, ``rows`` (M, r) the meshes' rows. Per
-    group of n pieces from s (midpoint t_mid = s + n / 2 pieces, S_j = A_j + A_j+1): a_1 / n = h / (2 n) sum S_j and
-    a_2 / n = (6 h sum (j + 1/2 - t_mid) S_j + h (A_s+n - A_s)) / n."""
+    group of n pieces from s (midpoint t_mid = s + n / 2 pieces, H = n h, S_j = A_j + A_j+1): a_1 / n = h / (2 n) sum S_j
+    and a_2 = (6 h sum (j + 1/2 - t_mid) S_j + h (A_s+n - A_s)) / n."""
     kinds, meshes, _, r = columns.shape
     size = base.shape[0]
     inverse = 1.0 / scale
