@@ -1,11 +1,13 @@
-"""Compiled passes of the Magnus map's coefficients (:mod:`gearmj.lumped.magnus`,
-:mod:`gearmj.lumped.unequal_pieces`): every mesh's K, C, F columns blended between its table nodes at a set of times,
-the coefficient change of every equal piece, and the balanced moments of the groups of joined pieces assembled from
-the meshes' rank-one parts.
+"""Compiled passes of the Magnus map (:mod:`gearmj.lumped.magnus`, :mod:`gearmj.lumped.unequal_pieces`): every
+mesh's K, C, F columns blended between its table nodes at a set of times, the coefficient change of every equal
+piece, the balanced moments of the groups of joined pieces assembled from the meshes' rank-one parts, the carry of a
+homogeneous state along the pieces, and the exponentials' drop of negligible entries.
 
-The arithmetic is that of the numpy forms they replace (the blend bit for bit; the moments to the round-off of their
-sums), in one pass over the columns instead of (pieces + 1) x 3 x meshes x r temporaries and dense assemblies:
-0.05-0.2 ms per map against ~2 ms.
+The arithmetic is that of the numpy forms they replace (the blend bit for bit; the moments and the carry to the
+round-off of their sums, now in double precision before the one cast to the map's precision), in passes over the
+columns instead of (pieces + 1) x 3 x meshes x r temporaries and dense (m + 1) x (m + 1) assemblies. On the bench's
+four-planet set (bench_planetary_train_shooting.py) the orbit stays within 7e-11 (q) / 7e-10 (q') of the numpy
+forms' and a speed costs 3.5 ms warm at 1024 steps against 5.3 ms.
 """
 
 from __future__ import annotations
