@@ -33,8 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from gearmj.lumped.piece_moments import blend_columns, carry_states, drop_small
 from gearmj.system import Reduction, TrainSystem
-from gearmj.system.matrices import constant_matrices, spur_node_loads
+from gearmj.system.matrices import spur_node_loads
 
 #: at most this many of the caller's RK4 steps per fourth-order Magnus piece (at 40 steps per period of the highest
 #: mode: h omega <= 0.63 per piece; on the bench's four-planet set the Magnus start is then 4e-5 to 2e-3 from the
@@ -82,39 +83,50 @@ class Coefficients:
         out[:, r:2 * r, -1] += columns[2].sum(axis=0) * (scale[-1] * inverse)
         return out
 
-    def apply(self, states: np.ndarray) -> np.ndarray:
-        """(T, m): A(t_k) w_k of the homogeneous part for the states ``states`` (T, m) at the times."""
-        r = self.rows.shape[1]
-        out = states @ self.base[:-1, :-1].T
-        q, q_rate = states[:, :r] @ self.rows.T, states[:, r:] @ self.rows.T     # (T, M) the deflections
-        out[:, r:] += np.einsum("mtr,tm->tr", self.columns[0], q) + np.einsum("mtr,tm->tr", self.columns[1], q_rate)
-        return out
-
 
 def coefficient_columns(system: TrainSystem, basis: Reduction, times: np.ndarray) -> Coefficients:
     """The augmented coefficients at ``times`` (module docstring), by mesh."""
     e, inverse_mass = basis.expansion, 1.0 / system.mass
     weighted = basis.projection * inverse_mass          # G M^-1
     r = e.shape[1]
-    stiffness, damping = constant_matrices(system)
+    from gearmj.lumped.kernel import constant_parts
+
+    stiffness, damping = constant_parts(system)
     times = np.asarray(times, dtype=float)
     base = np.zeros((2 * r + 1, 2 * r + 1))
     base[:r, r:2 * r] = np.eye(r)
     base[r:2 * r, :r] = -weighted @ stiffness @ e
     base[r:2 * r, r:2 * r] = -weighted @ damping @ e
     base[r:2 * r, -1] = weighted @ system.lumped_loads
-    columns = np.empty((3, len(system.meshes), len(times), r))     # K, C, F columns of every mesh at the times
-    rows = np.zeros((len(system.meshes), r))
-    for m, mesh in enumerate(system.meshes):
-        rows[m], lifted, rate_part = _lifted_law(mesh, basis, weighted)
-        x = (mesh.roll_speed * times + mesh.roll_offset) / mesh.table_pitch * mesh.nodes
-        j0 = np.floor(x).astype(np.int64) % mesh.nodes
-        w = (x - np.floor(x))[None, :, None]
-        j1 = (j0 + 1) % mesh.nodes
-        columns[:2, m] = (1.0 - w) * lifted[:2, j0] + w * lifted[:2, j1]
-        force = lifted[2] + mesh.roll_speed * rate_part
-        columns[2, m] = (1.0 - w[0]) * force[j0] + w[0] * force[j1]
+    rows, lifted, rate, nodes = _stacked_laws(system, basis, weighted)
+    meshes = system.meshes
+    columns = np.empty((3, len(meshes), len(times), r))     # K, C, F columns of every mesh at the times
+    blend_columns(lifted, rate, nodes, np.array([mesh.roll_speed for mesh in meshes], dtype=float),
+                  np.array([mesh.roll_offset for mesh in meshes], dtype=float),
+                  np.array([mesh.table_pitch for mesh in meshes], dtype=float), times, columns)
     return Coefficients(base, rows, columns)
+
+
+#: the last stack of lifted laws (:func:`_stacked_laws`): (the laws it holds, the stack)
+_STACKED: list = []
+
+
+def _stacked_laws(system: TrainSystem, basis: Reduction, weighted: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(rows (M, r), lifted (M, 3, P_max, r), rate parts (M, P_max, r), nodes (M,)): the laws of
+    :func:`_lifted_law` of every mesh, stacked for :func:`gearmj.lumped.piece_moments.blend_columns` (padded to the
+    largest table); kept while every mesh's kept law is the same object (a speed sweep stacks them once)."""
+    laws = [_lifted_law(mesh, basis, weighted) for mesh in system.meshes]
+    if _STACKED and len(_STACKED[0]) == len(laws) and all(a is b for a, b in zip(_STACKED[0], laws)):
+        return _STACKED[1]
+    nodes = np.array([law[1].shape[1] for law in laws], dtype=np.int64)
+    r = laws[0][0].shape[0]
+    lifted, rate = np.zeros((len(laws), 3, nodes.max(), r)), np.zeros((len(laws), nodes.max(), r))
+    for m, (_, law, part) in enumerate(laws):
+        lifted[m, :, :nodes[m]], rate[m, :nodes[m]] = law, part
+    stack = (np.array([law[0] for law in laws]), lifted, rate, nodes)
+    _STACKED[:] = [laws, stack]
+    return stack
 
 
 #: the lifted law of every mesh last seen, by mesh name and reduction (:func:`_lifted_law`)
@@ -175,19 +187,11 @@ class MagnusMap:
         """(k per_piece + 1, m): the homogeneous state from ``start`` at ``per_piece`` equal sub-steps of every
         piece: the piece maps at the ends, cubic Hermite interpolation with w' = A w in between (error about
         (h omega)^4 / 384 of the fastest content)."""
-        m = len(start)
-        y = np.zeros((len(self.pieces) + 1, m + 1), dtype=self.pieces.dtype)
-        y[0, :m] = start / self.scale[:m]
-        for k, piece in enumerate(self.pieces):
-            y[k + 1] = piece @ y[k]
-        ends = y[:, :m] * self.scale[:m]
-        slopes = self.coefficients.apply(ends)                               # dw/dt per unit time
-        h = self.length / len(self.pieces)
-        s = np.arange(per_piece)[:, None] / per_piece
-        basis = (2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2)
-        inner = (basis[0] * ends[:-1, None] + (h * basis[1]) * slopes[:-1, None] + basis[2] * ends[1:, None]
-                 + (h * basis[3]) * slopes[1:, None]).reshape(-1, m)
-        return np.vstack([inner, ends[-1:]])
+        out = np.empty((len(self.pieces) * per_piece + 1, len(start)))
+        coefficients = self.coefficients
+        carry_states(self.pieces, start, self.scale, coefficients.base, coefficients.rows, coefficients.columns,
+                     self.length / len(self.pieces), per_piece, out)
+        return out
 
 
 def magnus_map(system: TrainSystem, basis: Reduction, start: float, length: float, pieces: int, order: int = 4
@@ -263,8 +267,7 @@ def _exponentials(omega: np.ndarray) -> np.ndarray:
     """exp of every matrix of the stack (k, m, m): Taylor to degree 8 in Paterson-Stockmeyer form after scaling to
     a 1-norm <= 1/2 (truncation 0.5^9 / 9! = 5e-9 relative), then squaring. Entries below 1e-12 of the largest are
     dropped: their powers would be subnormal single-precision numbers, which make the products several times slower."""
-    omega[np.abs(omega) < 1e-12 * np.abs(omega).max()] = 0.0  # no subnormals (``omega`` is overwritten)
-    norm = float(np.abs(omega).sum(axis=1).max())
+    norm = drop_small(omega)  # no subnormals (``omega`` is overwritten)
     squarings = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
     a = omega
     a *= 2.0 ** -squarings
