@@ -212,5 +212,6 @@ def test_mujoco_run_holds_the_mean_thrust_and_parkers_rule():
     axial = np.abs(harmonics["stage_sun_fz_n"]).max()
     in_plane = [name for name in harmonics if name.rsplit("_", 2)[-2] in ("fx", "fy", "mx", "my")
                 and name.split("_")[1] in ("sun", "ring", "carrier")]
-    assert len(in_plane) == 12 and not result.warnings
+    # the soft pins' tilt lets part of every face pull (tests/test_planetary_helical_faces.py): the only warning
+    assert len(in_plane) == 12 and [w.split(':')[0] for w in result.warnings] == ['face separation']
     assert max(np.abs(harmonics[name]).max() for name in in_plane) < 1e-9 * axial

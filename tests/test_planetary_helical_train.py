@@ -67,7 +67,8 @@ def test_run_holds_the_mean_thrust_and_parkers_rule():
             key = f"stage_{member}_{name}"
             if key in table:
                 assert np.abs(table[key]).max() < 1e-9 * axial, key
-    assert result.max_floquet_multiplier < 1.0 and not result.warnings
+    # the soft pins' tilt lets part of every face pull (tests/test_planetary_helical_faces.py): the only warning
+    assert result.max_floquet_multiplier < 1.0 and [w.split(':')[0] for w in result.warnings] == ['face separation']
 
 
 @pytest.mark.parametrize("setting, message", [

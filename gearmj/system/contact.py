@@ -104,9 +104,13 @@ def lowest_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarra
                       ) -> dict[str, float]:
     """{mesh: the smallest load per unit contact-line length (N/m) of any slice on the path along a record} of the
     12-DOF helical meshes with the linear law: negative where part of a contact line pulls, which real teeth do not
-    (the face lifts there: mesh.contact = "unilateral" models it)."""
+    (the face lifts there: mesh.contact = "unilateral" models it); a helical planetary set's meshes at the ends of
+    their contact lines (:mod:`gearmj.system.helical_set_faces`)."""
+    from gearmj.system.helical_set_faces import set_line_loads
+
     return {mesh.name: float(_slice_record(mesh, time, q, q_rate, roll)[3].min()) for mesh in system.meshes
-            if mesh.kind == "helical" and not mesh.nonlinear and mesh.slices is not None}
+            if mesh.kind == "helical" and not mesh.nonlinear and mesh.slices is not None} | set_line_loads(
+        system, time, q, q_rate, roll)
 
 
 @dataclass(frozen=True)

@@ -52,6 +52,7 @@ from gearmj.planetary.lumped import CENTRAL, bearing_matrices, bearing_rows
 from gearmj.planetary.lumped import time_invariant_parts as planar_parts
 from gearmj.planetary.meshes import ring_effective_mass, ring_view
 from gearmj.planetary.phasing import mesh_lags
+from gearmj.system.helical_set_faces import LineLaw
 from gearmj.system.model import Coordinate, Spring, SystemMesh
 from gearmj.system.planetary import (CarrierFrame, bearing_labels, coordinate_map, mesh_selection_rows, planet_speed,
                                      relative_rows, set_springs, support_force, to_system)
@@ -80,6 +81,7 @@ class SystemHelicalPlanetary(CarrierFrame):
     replaced: tuple[int, ...]
     outputs: dict                     # name -> (a, b) on the system's coordinates (:func:`_outputs`)
     normal_rows: dict = field(default_factory=dict)  # mesh name -> ((P, n) rows of its normal load, damping factor)
+    line_laws: dict = field(default_factory=dict)    # mesh name -> LineLaw (the face check, helical_set_faces)
 
     @property
     def params(self):
@@ -142,7 +144,7 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
     labels += [(f"planet{n + 1}", axis) for n in range(part.planets) for axis in PIN_OUT]
     rows += [(label, (row, k, c, 0.0)) for label, (row, k, c) in zip(labels, out_of_plane_rows(params))]
     springs = set_springs(part, rows, lp_index, lp_scale, coordinates, stations)
-    meshes, normal = _meshes(train, part, helical, lp_index, lp_scale, hinges, size)
+    meshes, normal, laws = _meshes(train, part, helical, lp_index, lp_scale, hinges, size)
     _, c_planar, k_planar, f_planar = planar_parts(params.planar)
     k_b, c_b, f_b = bearing_matrices(params.planar)
     c_gyro, k_gyro = gyroscopic_parts(params)
@@ -154,7 +156,8 @@ def compile_helical_set(train, part: PlanetaryPart, coordinates: list[Coordinate
     record = replace(record, frame_stiffness=x.T @ (embed @ (k_planar - k_b) @ embed.T + k_gyro) @ x,
                      frame_damping=x.T @ (embed @ (c_planar - c_b) @ embed.T + c_gyro) @ x,
                      frame_force=x.T @ (embed @ (f_planar - f_b)), rigid=rigid, relative=relative, replaced=replaced,
-                     outputs=_outputs(record, params, springs, size), normal_rows=normal)
+                     outputs=_outputs(record, params, springs, size), normal_rows=normal,
+                     line_laws=laws)
     return record, springs, meshes
 
 
@@ -178,9 +181,10 @@ def mesh_frame(params, n: int, central: str) -> tuple[np.ndarray, list[int]]:
 
 
 def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale, hinges, size
-            ) -> tuple[list[SystemMesh], dict[str, np.ndarray]]:
+            ) -> tuple[list[SystemMesh], dict[str, np.ndarray], dict[str, LineLaw]]:
     """(every sun-planet and ring-planet mesh as a 12-DOF helical mesh of the system (module docstring), {mesh name:
-    ((P, size) rows of its total normal load at the table samples, the mesh damping factor c / k, s)})."""
+    ((P, size) rows of its total normal load at the table samples, the mesh damping factor c / k, s)}, {mesh name:
+    its face check's :class:`~gearmj.system.helical_set_faces.LineLaw`})."""
     pset, params, geom = part.pset, helical.params, helical.geometry
     planar = params.planar
     samples = pset.stiffness.positions
@@ -193,13 +197,14 @@ def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale,
     per_mesh = {"sun": (helical.sun_mesh, planar.sun_mesh_stiffness, effective_mass(helical.sun_pair, geom.sun_mesh)),
                 "ring": (helical.ring_mesh, planar.ring_mesh_stiffness, ring_effective_mass(helical.transverse, geom))}
     radii = {"sun": (planar.sun.radius, planar.planet.radius), "ring": (planar.planet.radius, -planar.ring.radius)}
-    meshes, normal = [], {}
+    meshes, normal, laws = [], {}, {}
     for n in range(part.planets):
         planet = f"planet{n + 1}"
         for central, lag in (("sun", sun_lags[n]), ("ring", ring_lags[n])):
             mesh_geom, k_t, m_e = per_mesh[central]
-            full, load = mesh_tables(params, n, central, mesh_geom, lag, samples, stiffness_density(mesh_geom, k_t),
-                                     pset.friction.mu, pset.operating.direction)
+            density = stiffness_density(mesh_geom, k_t)
+            full, load = mesh_tables(params, n, central, mesh_geom, lag, samples, density, pset.friction.mu,
+                                     pset.operating.direction)
             frame, blocks = mesh_frame(params, n, central)
             inverse = np.linalg.inv(frame)
             stiffness = np.ascontiguousarray(inverse.T @ full[:, blocks][:, :, blocks] @ inverse)
@@ -209,6 +214,7 @@ def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale,
             selection = frame @ placed
             indices = tuple(int(j) for j in np.flatnonzero(np.abs(selection).sum(axis=0)))
             pinion, gear = (central, planet) if central == "sun" else (planet, central)
+            laws[f"{part.name}_{central}_{planet}"] = LineLaw(central, n, float(lag), density, damping)
             normal[f"{part.name}_{central}_{planet}"] = (load @ np.array(
                 [to_system(row, lp_index, lp_scale, size) for row in np.eye(params.size)]), damping)
             meshes.append(SystemMesh(
@@ -217,7 +223,7 @@ def _meshes(train, part: PlanetaryPart, helical: HelicalSet, lp_index, lp_scale,
                 period=period, roll_speed=pitch / period, roll_offset=0.0, base_pitch=pitch,
                 pinion_radius=radii[central][0], gear_radius=radii[central][1], pinion_hinge=hinges[pinion],
                 gear_hinge=hinges.get(gear, -1), frame=np.eye(2)))
-    return meshes, normal
+    return meshes, normal, laws
 
 
 def _outputs(record: SystemHelicalPlanetary, params, springs: list[Spring], size: int) -> dict:

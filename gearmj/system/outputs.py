@@ -139,11 +139,16 @@ def separation_warning(lowest_load: float) -> str:
 
 
 def face_separation_warnings(line_loads: dict[str, float]) -> list[str]:
-    """The warnings of the linear 12-DOF helical meshes whose smallest slice line load (N/m) ``line_loads`` is
-    negative (:func:`gearmj.system.contact.lowest_line_loads`)."""
-    return [f"face separation: a slice of mesh {mesh}'s contact lines reaches a line load of {lowest:.4g} N/m < 0; "
-            "the linear 12-DOF law lets that part of the face pull (set mesh.contact = \"unilateral\" to let it "
-            "lift)." for mesh, lowest in line_loads.items() if lowest < 0.0]
+    """The warning (one, naming the lowest mesh and how many pull) of the linear 12-DOF helical meshes whose smallest
+    line load (N/m) ``line_loads`` is negative (:func:`gearmj.system.contact.lowest_line_loads`)."""
+    pulling = {mesh: lowest for mesh, lowest in line_loads.items() if lowest < 0.0}
+    if not pulling:
+        return []
+    worst = min(pulling, key=pulling.get)
+    where = f"mesh {worst}'s" if len(pulling) == 1 else f"{len(pulling)} meshes' (lowest: {worst})"
+    return [f"face separation: a slice of {where} contact lines reaches a line load of {pulling[worst]:.4g} N/m < 0; "
+            "the linear 12-DOF law lets that part of the face pull (a pair's mesh.contact = \"unilateral\" lets it "
+            "lift; a planetary set's meshes have no contact law)."]
 
 
 def assumption_warnings(outputs: dict[str, np.ndarray], multiplier: float | None, h: float, f_max: float,
