@@ -63,14 +63,21 @@ def attach_grids(packed: PackedMeshes, half_step: float) -> list[np.ndarray]:
                 groups.setdefault(rows, []).append(m)
     grids = []
     for rows, members in groups.items():
-        grid = np.empty((rows, len(members), RATE_CONDENSED))
         clock = np.arange(rows) * half_step
-        for column, m in enumerate(members):
+        columns: list[np.ndarray] = []
+        where = []
+        for m in members:
             pointer = ctypes.cast(int(ints[m, TAIL + 2]), ctypes.POINTER(ctypes.c_double))
             condensed = np.ctypeslib.as_array(pointer, shape=(int(ints[m, TAIL + 1]), CONDENSED))
             pitch, speed, offset = floats[m, MAX_ENTRIES + 2:MAX_ENTRIES + 5]
-            grid[:, column] = rate_condensed(grid_rows(condensed, pitch, speed, offset, clock), speed)
-            ints[m, GRID:GRID + 3] = rows, grid.ctypes.data + 8 * RATE_CONDENSED * column, RATE_CONDENSED * len(members)
+            column = rate_condensed(grid_rows(condensed, pitch, speed, offset, clock), speed)
+            same = [c for c, other in enumerate(columns) if np.array_equal(other, column)]
+            where.append(same[0] if same else len(columns))
+            if not same:
+                columns.append(column)
+        grid = np.ascontiguousarray(np.stack(columns, axis=1))  # (rows, distinct laws, RATE_CONDENSED)
+        for m, column in zip(members, where):
+            ints[m, GRID:GRID + 3] = rows, grid.ctypes.data + 8 * RATE_CONDENSED * column, RATE_CONDENSED * len(columns)
             floats[m, GRID_RATE] = 1.0 / half_step
         grids.append(grid)
     return grids
