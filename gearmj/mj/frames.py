@@ -180,7 +180,8 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
                   work, state) -> None:
     """The mesh loads of a system with planetary sets into ``qfrc`` (module docstring); ``state`` (4, max(n, E))
     scratch: q, q', Q and the entries' coefficients at ``clock``. Inlined into the callback, as the mesh loads
-    (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 15 array arguments."""
+    (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 15 array arguments. The
+    stored indices index as unsigned integers: no negative-index wraparound on each (measured in ``rollout``)."""
     n = addresses.shape[0]
     z, rate, loads, coefficients = state[0], state[1], state[2], state[3]
     for i in range(n):
@@ -189,8 +190,8 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             z[i] = 0.0
             rate[i] = 0.0
         else:
-            z[i] = qpos[addresses[i]] - speeds[i] * clock
-            rate[i] = qvel[addresses[i]] - speeds[i]
+            z[i] = qpos[numba.uint64(addresses[i])] - speeds[i] * clock
+            rate[i] = qvel[numba.uint64(addresses[i])] - speeds[i]
     last, cos, sin = math.nan, 1.0, 0.0
     target, total, total_rate = -1, 0.0, 0.0
     for e in range(targets.shape[0]):
@@ -199,18 +200,19 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             last, cos, sin = w, math.cos(w * clock), math.sin(w * clock)
         if targets[e] != target:  # a target's entries summed in registers (frame_map groups them)
             if target >= 0:
-                z[target] += total
-                rate[target] += total_rate
+                z[numba.uint64(target)] += total
+                rate[numba.uint64(target)] += total_rate
             target, total, total_rate = targets[e], 0.0, 0.0
-        j = sources[e]
-        value, value_rate = qpos[addresses[j]] - speeds[j] * clock, qvel[addresses[j]] - speeds[j]
+        j = numba.uint64(sources[e])
+        joint = numba.uint64(addresses[j])
+        value, value_rate = qpos[joint] - speeds[j] * clock, qvel[joint] - speeds[j]
         coefficient = terms[e, 0] + terms[e, 1] * cos + terms[e, 2] * sin
         coefficients[e] = coefficient
         total += coefficient * value
         total_rate += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
     if target >= 0:
-        z[target] += total
-        rate[target] += total_rate
+        z[numba.uint64(target)] += total
+        rate[numba.uint64(target)] += total_rate
     inlined_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
     if hold.shape[0]:
         along = 0.0
@@ -220,9 +222,9 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             loads[i] -= along * hold[1, i]
     for i in range(n):
         if not mapped[i]:
-            qfrc[addresses[i]] += loads[i]
+            qfrc[numba.uint64(addresses[i])] += loads[i]
     for e in range(targets.shape[0]):
-        qfrc[addresses[sources[e]]] += coefficients[e] * loads[targets[e]]
+        qfrc[numba.uint64(addresses[sources[e]])] += coefficients[e] * loads[numba.uint64(targets[e])]
 
 
 def fold_frames(packed: PackedMeshes, system: TrainSystem, frames: FrameMap) -> FrameMap | None:

@@ -288,10 +288,10 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
         linear = ints[m, tail + 6] == LINEAR
         if ints[m, 0] == SPUR and linear:  # delta along the slots' load rows, the loads back along them
             delta, delta_rate = 0.0, 0.0
-            for k in range(count):
-                a = floats[m, LOADS + 4 * k]
-                delta -= a * q[ints[m, 2 + k]]
-                delta_rate -= a * q_rate[ints[m, 2 + k]]
+            for k in range(count):  # slots as unsigned indices: no negative-index wraparound (measured in rollout)
+                a, slot = floats[m, LOADS + 4 * k], numba.uint64(ints[m, 2 + k])
+                delta -= a * q[slot]
+                delta_rate -= a * q_rate[slot]
             if ints[m, GRID] > 0 and floats[m, GRID_RATE] != grid_rate:
                 grid_rate, grid_length = floats[m, GRID_RATE], 0
                 x = clock * grid_rate
@@ -309,7 +309,7 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
                                                                          delta_rate, forced)
             for k in range(count):
                 at = LOADS + 4 * k
-                out[ints[m, 2 + k]] += (floats[m, at] * normal + floats[m, at + 1] * friction
+                out[numba.uint64(ints[m, 2 + k])] += (floats[m, at] * normal + floats[m, at + 1] * friction
                                         + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
             continue
         if ints[m, COMPOSED] > 0:  # linear helical, factors composed with the selection: no gather or scatter
