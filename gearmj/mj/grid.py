@@ -23,7 +23,7 @@ import numpy as np
 
 from gearmj.mesh.contact import LINEAR
 from gearmj.mesh.spur import CONDENSED, RATE_CONDENSED, rate_condensed
-from gearmj.system.compiled import GRID, GRID_RATE, MAX_ENTRIES, NOMINAL, SPUR, TAIL, PackedMeshes
+from gearmj.system.compiled import GRID, GRID_RATE, GRIDDED, MAX_ENTRIES, NOMINAL, SPUR, TAIL, PackedMeshes
 
 #: the longest grid (rows of 16 coefficients per mesh: 1 MB); meshes with longer periods interpolate
 MAX_ROWS = 8192
@@ -80,4 +80,5 @@ def attach_grids(packed: PackedMeshes, half_step: float) -> list[np.ndarray]:
             ints[m, GRID:GRID + 3] = rows, grid.ctypes.data + 8 * RATE_CONDENSED * column, RATE_CONDENSED * len(columns)
             floats[m, GRID_RATE] = 1.0 / half_step
         grids.append(grid)
+    ints[0, GRIDDED] = int(sum(len(members) for members in groups.values()) == len(ints))  # every mesh gridded
     return grids

@@ -56,6 +56,9 @@ COMPOSED = TAIL + 15
 #: coast and per-pair tables take (on the cache line of the fields before them); the grid's rate 2/h (1/s) at
 #: :data:`GRID_RATE` of the float block, a helical mesh's beta
 GRID = TAIL + 7
+#: 1 in the first mesh's block where every mesh is a linear spur mesh with a grid (all of one rate 2/h), else 0 (the
+#: slot of a contact law's held modes, which such a block has not)
+GRIDDED = GRID + 3
 #: a clock within this many half steps of a grid time reads the grid (the law moves by less than 1e-7 of its change
 #: over a half step); other clocks interpolate
 GRID_TOLERANCE = 1e-7
@@ -275,6 +278,12 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
     array arguments costs 18 or more ``NRT_incref``/``NRT_decref`` calls (null-checked, 13-20 ns per callback call
     on a ``carray``); inlined into the caller that builds the ``carray``s, numba's reference-count pruning removes
     them all."""
+    if ints[0, GRIDDED] == 1:  # every mesh on one half-step grid (gearmj.mj.grid): the compact loop at grid times
+        x = clock * floats[0, GRID_RATE]
+        step = round(x)
+        if abs(x - step) <= GRID_TOLERANCE:
+            gridded_mesh_loads(q, q_rate, step, forced, out, ints, floats)
+            return
     local, local_rate, loads = work[0], work[1], work[2]
     base, tail = MAX_ENTRIES, TAIL
     grid_rate, grid_length, step, index, on_grid = -1.0, 0, 0, 0, False  # the clock on a grid, found once per call
@@ -287,11 +296,7 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
             roll, roll_rate = r_bp * q[ints[m, tail + 5]] + floats[m, base + 4], r_bp * q_rate[ints[m, tail + 5]]
         linear = ints[m, tail + 6] == LINEAR
         if ints[m, 0] == SPUR and linear:  # delta along the slots' load rows, the loads back along them
-            delta, delta_rate = 0.0, 0.0
-            for k in range(count):  # slots as unsigned indices: no negative-index wraparound (measured in rollout)
-                a, slot = floats[m, LOADS + 4 * k], numba.uint64(ints[m, 2 + k])
-                delta -= a * q[slot]
-                delta_rate -= a * q_rate[slot]
+            delta, delta_rate = slot_deflection(q, q_rate, ints, floats, m)
             if ints[m, GRID] > 0 and floats[m, GRID_RATE] != grid_rate:
                 grid_rate, grid_length = floats[m, GRID_RATE], 0
                 x = clock * grid_rate
@@ -307,10 +312,7 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
                 condensed = carray(f64_at(ints[m, tail + 2]), (ints[m, tail + 1], CONDENSED))
                 normal, friction, moment_p, moment_g = blended_condensed(condensed, pitch, roll, roll_rate, delta,
                                                                          delta_rate, forced)
-            for k in range(count):
-                at = LOADS + 4 * k
-                out[numba.uint64(ints[m, 2 + k])] += (floats[m, at] * normal + floats[m, at + 1] * friction
-                                        + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
+            add_slot_loads(out, ints, floats, m, normal, friction, moment_p, moment_g)
             continue
         if ints[m, COMPOSED] > 0:  # linear helical, factors composed with the selection: no gather or scatter
             slots_u = carray(i64_at(ints[m, COMPOSED + 2]), (ints[m, COMPOSED],))
@@ -359,3 +361,43 @@ def inlined_mesh_loads(q: np.ndarray, q_rate: np.ndarray, clock: float, forced: 
             add_blended_error_loads(errors, roll / floats[m, CONTACT], roll_rate, forced, loads)
         for k in range(count):  # and scatter the loads back through the transposed selection
             out[ints[m, 2 + k]] += floats[m, k] * loads[ints[m, 2 + MAX_ENTRIES + k]]
+
+
+@numba.njit(cache=True, inline="always")
+def slot_deflection(q: np.ndarray, q_rate: np.ndarray, ints: np.ndarray, floats: np.ndarray,
+                    m: int) -> tuple[float, float]:
+    """(delta, delta') of linear spur mesh ``m`` along its slots' load rows; the slots index as unsigned integers
+    (no negative-index wraparound: measured in ``rollout``)."""
+    delta, delta_rate = 0.0, 0.0
+    for k in range(ints[m, 1]):
+        a, slot = floats[m, LOADS + 4 * k], numba.uint64(ints[m, 2 + k])
+        delta -= a * q[slot]
+        delta_rate -= a * q_rate[slot]
+    return delta, delta_rate
+
+
+@numba.njit(cache=True, inline="always")
+def add_slot_loads(out: np.ndarray, ints: np.ndarray, floats: np.ndarray, m: int, normal: float, friction: float,
+                   moment_p: float, moment_g: float) -> None:
+    """Add linear spur mesh ``m``'s four loads to ``out`` along its slots' load rows."""
+    for k in range(ints[m, 1]):
+        at = LOADS + 4 * k
+        out[numba.uint64(ints[m, 2 + k])] += (floats[m, at] * normal + floats[m, at + 1] * friction
+                                              + floats[m, at + 2] * moment_p + floats[m, at + 3] * moment_g)
+
+
+@numba.njit(cache=True, inline="always")
+def gridded_mesh_loads(q: np.ndarray, q_rate: np.ndarray, step: int, forced: float, out: np.ndarray,
+                       ints: np.ndarray, floats: np.ndarray) -> None:
+    """:func:`inlined_mesh_loads` where every mesh is a linear spur mesh on one half-step grid (the flag
+    :data:`GRIDDED`) and the clock is grid time ``step`` half steps: one row per mesh in a loop of its own (the
+    4-planet set's warm call 262 -> 245 ns: less code around it)."""
+    grid_length, index = 0, 0
+    for m in range(ints.shape[0]):
+        delta, delta_rate = slot_deflection(q, q_rate, ints, floats, m)
+        if ints[m, GRID] != grid_length:
+            grid_length = ints[m, GRID]
+            index = step % grid_length
+        row = carray(f64_at(ints[m, GRID + 1] + 8 * ints[m, GRID + 2] * index), (RATE_CONDENSED,))
+        normal, friction, moment_p, moment_g = rate_condensed_loads(row, delta, delta_rate, forced)
+        add_slot_loads(out, ints, floats, m, normal, friction, moment_p, moment_g)
