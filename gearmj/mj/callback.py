@@ -39,8 +39,8 @@ from gearmj.system.reference_loads import reference_loads
 
 # registry row: mjData*, qpos*, qvel*, qfrc_passive*, nq, nv, meshes, int block*, float block*, work*, clock address,
 # and for a system with planetary sets (gearmj.mj.frames; n = 0 otherwise): n, addresses*, speeds*, mapped*, E,
-# targets*, sources*, terms*, hold rows, hold*, state*
-_ROW = 22
+# targets*, sources*, terms*, hold rows, hold*, state*, J, hold slots* (the hold's J nonzero columns and their slots)
+_ROW = 24
 _CAPACITY = 64
 
 #: the process-wide registry rows; compiled code finds them through the linker symbol below, so the
@@ -83,8 +83,8 @@ def _dispatch(registry_addr: int, data_addr: int) -> None:
                 mapped_meshes(qpos, qvel, qfrc, qpos[r[10]], carray(i64_at(r[12]), (n,)), carray(f64_at(r[13]), (n,)),
                               carray(i64_at(r[14]), (n,)), carray(i64_at(r[16]), (count,)),
                               carray(i64_at(r[17]), (count,)), carray(f64_at(r[18]), (count, 4)),
-                              carray(f64_at(r[20]), (r[19], n)), ints, floats, work,
-                              carray(f64_at(r[21]), (4, max(n, count))))
+                              carray(f64_at(r[20]), (r[19], r[22])), carray(i64_at(r[23]), (r[22],)), ints, floats,
+                              work, carray(f64_at(r[21]), (4, max(n, count))))
             return
 
 
@@ -178,12 +178,14 @@ class _Registry:
         if mapped is not None:
             addresses, speeds, frames = mapped
             scratch = np.zeros((4, max(len(addresses), len(frames.targets))))
+            slots = np.flatnonzero(np.any(frames.hold != 0.0, axis=0))  # the hold skips exact zeros: bit-identical
             arrays = [np.ascontiguousarray(a) for a in (addresses.astype(np.int64), speeds.astype(float), frames.mapped,
-                                                          frames.targets, frames.sources, frames.terms, frames.hold,
-                                                          scratch)]
+                                                          frames.targets, frames.sources, frames.terms,
+                                                          frames.hold[:, slots], scratch, slots.astype(np.int64))]
             keep += arrays
-            ad, sp, mp, tg, so, te, ho, st = (a.ctypes.data for a in arrays)
-            extra = [len(addresses), ad, sp, mp, len(frames.targets), tg, so, te, frames.hold.shape[0], ho, st]
+            ad, sp, mp, tg, so, te, ho, st, hs = (a.ctypes.data for a in arrays)
+            extra = [len(addresses), ad, sp, mp, len(frames.targets), tg, so, te, frames.hold.shape[0], ho, st,
+                     len(slots), hs]
         self.keep[row] = keep
         self.rows[row] = [data._address, data.qpos.ctypes.data, data.qvel.ctypes.data, data.qfrc_passive.ctypes.data,
                           len(data.qpos), len(data.qvel), len(packed.ints), packed.ints.ctypes.data,

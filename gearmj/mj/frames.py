@@ -176,10 +176,11 @@ def _hold(system: TrainSystem) -> np.ndarray:
 
 
 @numba.njit(cache=True, inline="always")
-def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, sources, terms, hold, ints, floats,
-                  work, state) -> None:
+def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, sources, terms, hold, hold_slots, ints,
+                  floats, work, state) -> None:
     """The mesh loads of a system with planetary sets into ``qfrc`` (module docstring); ``state`` (4, max(n, E))
-    scratch: q, q', Q and the entries' coefficients at ``clock``. Inlined into the callback, as the mesh loads
+    scratch: q, q', Q and the entries' coefficients at ``clock``; ``hold`` the columns ``hold_slots`` of
+    :attr:`FrameMap.hold` where it is not zero (the others add exact zeros). Inlined into the callback, as the mesh loads
     (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 15 array arguments. The
     stored indices index as unsigned integers: no negative-index wraparound on each (measured in ``rollout``)."""
     n = addresses.shape[0]
@@ -216,10 +217,11 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
     inlined_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
     if hold.shape[0]:
         along = 0.0
-        for i in range(n):
-            along += hold[0, i] * loads[i] - hold[2, i] * z[i] - hold[3, i] * rate[i]
-        for i in range(n):
-            loads[i] -= along * hold[1, i]
+        for k in range(hold_slots.shape[0]):
+            i = numba.uint64(hold_slots[k])
+            along += hold[0, k] * loads[i] - hold[2, k] * z[i] - hold[3, k] * rate[i]
+        for k in range(hold_slots.shape[0]):
+            loads[numba.uint64(hold_slots[k])] -= along * hold[1, k]
     for i in range(n):
         if not mapped[i]:
             qfrc[numba.uint64(addresses[i])] += loads[i]
