@@ -13,11 +13,12 @@ import pytest
 from gearmj.mj.builder import CLOCK_JOINT
 from gearmj.mj.callback import REGISTRY, _dispatch, joint_addresses
 from gearmj.mj.frames import fold_frames, frame_map
-from gearmj.mj.grid import attach_grids, grid_length
+from gearmj.mj.grid import attach_grids, grid_length, grid_rows
 from gearmj.mj.runner import Simulation
 from gearmj.model.loader import load_train
 from gearmj.system import compile_system
-from gearmj.system.compiled import GRID, pack_meshes
+from gearmj.mesh.spur import RATE_CONDENSED, condensed_tables, rate_condensed
+from gearmj.system.compiled import GRID, GRIDDED, pack_meshes
 
 from conftest import model_path
 
@@ -80,6 +81,28 @@ def test_grid_rows_equal_the_interpolating_law_at_grid_times(model):
         whole = abs(length - round(length)) <= 1e-9 * length
         assert (packed.ints[m, GRID] > 0) == whole, mesh.name
     assert packed.ints[0, GRID] == round(system.meshes[0].table_pitch / system.meshes[0].roll_speed / half)
+
+
+def test_meshes_with_equal_laws_share_a_grid_column(model):
+    """Each mesh's grid pointer reads the rows of its own law (tabulated here alone, bit-identical); meshes with equal
+    rows share one column (the 4-planet set's in-phase sun-planet meshes and its ring-planet meshes: 2 columns for
+    8 meshes); the flag GRIDDED is set exactly where every mesh has a grid. Consistency, not physics."""
+    system, mj_model = model
+    half = mj_model.opt.timestep / 2
+    packed, _, arrays = _packed(system, mj_model, True)
+    for m, mesh in enumerate(system.meshes):
+        if packed.ints[m, GRID] == 0:
+            continue
+        grid = next(a for a in arrays if a.ctypes.data <= packed.ints[m, GRID + 1] < a.ctypes.data + a.nbytes)
+        assert packed.ints[m, GRID + 2] == grid.shape[1] * RATE_CONDENSED
+        column = (packed.ints[m, GRID + 1] - grid.ctypes.data) // (8 * RATE_CONDENSED)
+        clock = np.arange(packed.ints[m, GRID]) * half
+        alone = rate_condensed(grid_rows(condensed_tables(np.asarray(mesh.tables, dtype=np.float64)),
+                                         mesh.table_pitch, mesh.roll_speed, mesh.roll_offset, clock), mesh.roll_speed)
+        np.testing.assert_array_equal(grid[:, column], alone)
+    if len(system.meshes) == 8:
+        assert sum(a.shape[1] for a in arrays) == 2
+    assert packed.ints[0, GRIDDED] == int(all(packed.ints[m, GRID] > 0 for m in range(len(system.meshes))))
 
 
 def test_clocks_off_the_grid_interpolate(model):
