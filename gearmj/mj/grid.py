@@ -80,5 +80,6 @@ def attach_grids(packed: PackedMeshes, half_step: float) -> list[np.ndarray]:
             ints[m, GRID:GRID + 3] = rows, grid.ctypes.data + 8 * RATE_CONDENSED * column, RATE_CONDENSED * len(columns)
             floats[m, GRID_RATE] = 1.0 / half_step
         grids.append(grid)
-    ints[0, GRIDDED] = int(sum(len(members) for members in groups.values()) == len(ints))  # every mesh gridded
+    if sum(len(members) for members in groups.values()) == len(ints):  # else the slot keeps a contact law's holds
+        ints[0, GRIDDED] = 1
     return grids
