@@ -180,8 +180,8 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
                   floats, work, state) -> None:
     """The mesh loads of a system with planetary sets into ``qfrc`` (module docstring); ``state`` (4, max(n, E))
     scratch: q, q', Q and the entries' coefficients at ``clock``; ``hold`` the columns ``hold_slots`` of
-    :attr:`FrameMap.hold` where it is not zero (the others add exact zeros). Inlined into the callback, as the mesh loads
-    (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 15 array arguments. The
+    :attr:`FrameMap.hold` where it is not zero (the others add exact zeros). Inlined into the callback, as the mesh
+    loads (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 16 array arguments. The
     stored indices index as unsigned integers: no negative-index wraparound on each (measured in ``rollout``)."""
     n = addresses.shape[0]
     z, rate, loads, coefficients = state[0], state[1], state[2], state[3]
