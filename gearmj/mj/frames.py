@@ -176,11 +176,13 @@ def _hold(system: TrainSystem) -> np.ndarray:
 
 
 @numba.njit(cache=True, inline="always")
-def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, sources, terms, hold, ints, floats,
-                  work, state) -> None:
+def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, sources, terms, hold, hold_slots, ints,
+                  floats, work, state) -> None:
     """The mesh loads of a system with planetary sets into ``qfrc`` (module docstring); ``state`` (4, max(n, E))
-    scratch: q, q', Q and the entries' coefficients at ``clock``. Inlined into the callback, as the mesh loads
-    (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 15 array arguments."""
+    scratch: q, q', Q and the entries' coefficients at ``clock``; ``hold`` the columns ``hold_slots`` of
+    :attr:`FrameMap.hold` where it is not zero (the others add exact zeros). Inlined into the callback, as the mesh
+    loads (:func:`gearmj.system.compiled.inlined_mesh_loads`): no reference counting of its 16 array arguments. The
+    stored indices index as unsigned integers: no negative-index wraparound on each (measured in ``rollout``)."""
     n = addresses.shape[0]
     z, rate, loads, coefficients = state[0], state[1], state[2], state[3]
     for i in range(n):
@@ -189,8 +191,8 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             z[i] = 0.0
             rate[i] = 0.0
         else:
-            z[i] = qpos[addresses[i]] - speeds[i] * clock
-            rate[i] = qvel[addresses[i]] - speeds[i]
+            z[i] = qpos[numba.uint64(addresses[i])] - speeds[i] * clock
+            rate[i] = qvel[numba.uint64(addresses[i])] - speeds[i]
     last, cos, sin = math.nan, 1.0, 0.0
     target, total, total_rate = -1, 0.0, 0.0
     for e in range(targets.shape[0]):
@@ -199,30 +201,32 @@ def mapped_meshes(qpos, qvel, qfrc, clock, addresses, speeds, mapped, targets, s
             last, cos, sin = w, math.cos(w * clock), math.sin(w * clock)
         if targets[e] != target:  # a target's entries summed in registers (frame_map groups them)
             if target >= 0:
-                z[target] += total
-                rate[target] += total_rate
+                z[numba.uint64(target)] += total
+                rate[numba.uint64(target)] += total_rate
             target, total, total_rate = targets[e], 0.0, 0.0
-        j = sources[e]
-        value, value_rate = qpos[addresses[j]] - speeds[j] * clock, qvel[addresses[j]] - speeds[j]
+        j = numba.uint64(sources[e])
+        joint = numba.uint64(addresses[j])
+        value, value_rate = qpos[joint] - speeds[j] * clock, qvel[joint] - speeds[j]
         coefficient = terms[e, 0] + terms[e, 1] * cos + terms[e, 2] * sin
         coefficients[e] = coefficient
         total += coefficient * value
         total_rate += coefficient * value_rate + w * (terms[e, 2] * cos - terms[e, 1] * sin) * value
     if target >= 0:
-        z[target] += total
-        rate[target] += total_rate
+        z[numba.uint64(target)] += total
+        rate[numba.uint64(target)] += total_rate
     inlined_mesh_loads(z, rate, clock, 1.0, loads, ints, floats, work)  # apply_meshes on carrays
     if hold.shape[0]:
         along = 0.0
-        for i in range(n):
-            along += hold[0, i] * loads[i] - hold[2, i] * z[i] - hold[3, i] * rate[i]
-        for i in range(n):
-            loads[i] -= along * hold[1, i]
+        for k in range(hold_slots.shape[0]):
+            i = numba.uint64(hold_slots[k])
+            along += hold[0, k] * loads[i] - hold[2, k] * z[i] - hold[3, k] * rate[i]
+        for k in range(hold_slots.shape[0]):
+            loads[numba.uint64(hold_slots[k])] -= along * hold[1, k]
     for i in range(n):
         if not mapped[i]:
-            qfrc[addresses[i]] += loads[i]
+            qfrc[numba.uint64(addresses[i])] += loads[i]
     for e in range(targets.shape[0]):
-        qfrc[addresses[sources[e]]] += coefficients[e] * loads[targets[e]]
+        qfrc[numba.uint64(addresses[sources[e]])] += coefficients[e] * loads[numba.uint64(targets[e])]
 
 
 def fold_frames(packed: PackedMeshes, system: TrainSystem, frames: FrameMap) -> FrameMap | None:
