@@ -11,7 +11,7 @@ from gearmj.mesh.helical import line_quadrature
 from gearmj.model.loader import load_train
 from gearmj.planetary.helical_lumped import affine_rows
 from gearmj.system import compile_system, static_state
-from gearmj.system.helical_set_faces import set_line_loads
+from gearmj.system.helical_set_faces import line_roll, set_line_loads
 
 from conftest import MODELS
 
@@ -45,9 +45,8 @@ def test_line_loads_integrate_to_the_normal_load_and_are_lowest_at_the_line_ends
     ends = per_sample(system, q, times)
     for name in ("stage_sun_planet1", "stage_ring_planet1"):
         law = record.line_laws[name]
-        geometry = record.helical.sun_mesh if law.central == "sun" else record.helical.ring_mesh
-        pitch, samples = geometry.transverse.base_pitch, len(times)
-        roll = np.mod((np.arange(samples) / samples - law.lag) * pitch + 0.5 * geometry.axial_pitch_offset, pitch)
+        samples = len(times)
+        geometry, roll = line_roll(record, law, np.arange(samples) / samples, record.part.pset.operating.direction)
         nodes = (np.arange(200) + 0.5) / 200
         quad = line_quadrature(geometry, roll, nodes, np.full(200, 1 / 200))
         x, z, weight = (np.moveaxis(a, 1, 0).reshape(samples, -1) for a in (quad.x, quad.z, quad.weight))
@@ -71,9 +70,8 @@ def test_a_planet_that_cannot_tilt_carries_a_uniform_line_load():
     lowest = per_sample(system, q, times)
     for name in ("stage_sun_planet1", "stage_ring_planet3"):
         law = record.line_laws[name]
-        geometry = record.helical.sun_mesh if law.central == "sun" else record.helical.ring_mesh
-        pitch, samples = geometry.transverse.base_pitch, len(times)
-        roll = np.mod((np.arange(samples) / samples - law.lag) * pitch + 0.5 * geometry.axial_pitch_offset, pitch)
+        samples = len(times)
+        geometry, roll = line_roll(record, law, np.arange(samples) / samples, record.part.pset.operating.direction)
         uniform = (record.normal_rows[name][0] @ q) / geometry.contact_lines(roll).length.sum(axis=0)
         np.testing.assert_allclose(lowest[name], uniform, rtol=1e-6)
         assert lowest[name].min() > 0

@@ -31,6 +31,15 @@ class LineLaw:
     damping: float        # c / k of the mesh, s
 
 
+def line_roll(record, law: LineLaw, phase: np.ndarray, direction: int):
+    """(the mesh's HelicalGeometry, the cycle roll distances (m) of its contact lines) at the fractions ``phase`` of
+    the mesh cycle, as :func:`gearmj.planetary.helical_system.mesh_tables` samples them (lag and the axial pitch
+    offset's half), for a set running in ``direction``."""
+    geometry = record.helical.sun_mesh if law.central == "sun" else record.helical.ring_mesh
+    pitch = geometry.transverse.base_pitch
+    return geometry, np.mod((direction * phase - law.lag) * pitch + 0.5 * geometry.axial_pitch_offset, pitch)
+
+
 def set_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None
                    ) -> dict[str, float]:
     """{mesh: the smallest load per unit contact-line length (N/m) on the path along a record} of every mesh of the
@@ -49,11 +58,9 @@ def set_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, 
         for name, law in laws.items():
             mesh = meshes[name]
             s = roll[name] if roll is not None and name in roll else mesh.roll_speed * time + mesh.roll_offset
-            geometry = record.helical.sun_mesh if law.central == "sun" else record.helical.ring_mesh
-            pitch = geometry.transverse.base_pitch
-            phase = np.mod(np.asarray(s, dtype=float) / mesh.base_pitch, 1.0)
-            lines = geometry.contact_lines(np.mod((direction * phase - law.lag) * pitch
-                                                  + 0.5 * geometry.axial_pitch_offset, pitch))
+            geometry, line_rolls = line_roll(record, law, np.mod(np.asarray(s, dtype=float) / mesh.base_pitch, 1.0),
+                                             direction)
+            lines = geometry.contact_lines(line_rolls)
             rows = affine_rows(params, law.planet, law.central)
             parts = [(local @ row + law.damping * (local_rate @ row))[None, :] for row in (rows.h0, rows.hl, rows.hz)]
             lowest = np.inf
