@@ -90,3 +90,25 @@ def test_the_bundled_set_says_its_faces_would_pull():
     assert float(soft.warnings[0].split("line load of ")[1].split(" N/m")[0]) < 0
     stiff = run(load_train(HELICAL, ['planetary.stage.planet.tilt_stiffness="1e6 N*m/rad"']), "lumped", RunOptions())
     assert not stiff.warnings
+
+
+@pytest.mark.slow
+def test_info_gives_the_static_face_load(capsys):
+    """``gearmj info`` of a helical set reports the line loads at the static deflection over one mesh cycle: the
+    bundled set's soft pins give -8.8e4 to 1.7e5 N/m, a face load factor (largest / mean) 4.5 > 2 and the sentence
+    that part of the faces would pull; pins rigid in tilt give 1.07 (the cycle's variation of N / L only) and no such
+    sentence. The mean line load is the torque's, whatever the pins do: equal in both to 1e-4 (measured 4e-5)."""
+    import json
+
+    from gearmj.cli import main
+
+    faces = []
+    for settings in ([], STIFF_PINS):
+        assert main(["info", str(HELICAL), "--json", *(a for s in settings for a in ("--set", s))]) == 0
+        faces.append(json.loads(capsys.readouterr().out)["planetary"][0]["helix"]["static_face"])
+    soft, stiff = faces
+    assert soft["min_line_load_n_per_m"] < 0 < stiff["min_line_load_n_per_m"]
+    assert soft["face_load_factor"] > 2 > 1.1 > stiff["face_load_factor"]
+    assert soft["mean_line_load_n_per_m"] == pytest.approx(stiff["mean_line_load_n_per_m"], rel=1e-4)
+    assert main(["info", str(HELICAL)]) == 0
+    assert "part of the faces would pull" in capsys.readouterr().out

@@ -56,6 +56,13 @@ def train_text(p: dict) -> str:
                          f"{h['hands']['sun']}, planets {h['hands']['planet']}, ring {h['hands']['ring']}; face contact "
                          f"ratios sun {h['face_contact_ratio']['sun']:.4f} / ring {h['face_contact_ratio']['ring']:.4f};"
                          f" sun thrust {h['sun_thrust_n']:.4g} N")
+            face = h.get("static_face")
+            if face:
+                pulls = "; part of the faces would pull (the linear law lets them)" if face[
+                    "min_line_load_n_per_m"] < 0 else ""
+                lines.append(f"    static face load: line loads {face['min_line_load_n_per_m']:.4g} to "
+                             f"{face['max_line_load_n_per_m']:.4g} N/m, mean {face['mean_line_load_n_per_m']:.4g}, face "
+                             f"load factor {face['face_load_factor']:.3g}{pulls}")
     lines.append("  shafts:")
     for s in p["shafts"]:
         lines.append(f"    {s['name']:12s} {', '.join(s['gears']) or '-':24s} {s['speed_rpm']:10.2f} rpm {s['direction']:17s}"

@@ -215,11 +215,27 @@ def train_payload(train: GearTrain) -> dict:
     for part in train.planetary.values():  # the system's meshes: the train's, then 2 N per set
         sets.append(planetary_payload(part, period.cycles[at] if period.cycles else None))
         at += 2 * part.planets
+    faces = static_faces(train)
+    for entry in sets:
+        if entry["name"] in faces:
+            entry["helix"]["static_face"] = faces[entry["name"]]
     return {"name": train.name, "meshes": meshes, "planetary": sets, "shafts": shafts,
             "drive": {"shaft": train.drive.shaft, "type": train.drive.type, "torque_n_m": train.drive.torque,
                       "speed_rad_per_s": train.drive.speed},
             "loads": [{"name": load.name, "shaft": load.shaft, "torque_n_m": load.torque} for load in train.loads.values()],
             "common_period_s": period.period, "common_period_note": period.reason}
+
+
+def static_faces(train: GearTrain) -> dict[str, dict[str, float]]:
+    """{helical set: its faces' line loads at the static deflection (:func:`gearmj.system.helical_set_faces.
+    static_face_loads`)}, from the train system at dof 12; empty without a helical set."""
+    if all(part.pset.helix is None for part in train.planetary.values()):
+        return {}
+    from gearmj.system import compile_system, static_state
+    from gearmj.system.helical_set_faces import static_face_loads
+
+    system = compile_system(train, 12)
+    return static_face_loads(system, static_state(system).q)
 
 
 def planetary_payload(part, cycles: int) -> dict:

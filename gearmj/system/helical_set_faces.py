@@ -40,13 +40,12 @@ def line_roll(record, law: LineLaw, phase: np.ndarray, direction: int):
     return geometry, np.mod((direction * phase - law.lag) * pitch + 0.5 * geometry.axial_pitch_offset, pitch)
 
 
-def set_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None
-                   ) -> dict[str, float]:
-    """{mesh: the smallest load per unit contact-line length (N/m) on the path along a record} of every mesh of the
-    system's helical planetary sets (module docstring); ``roll`` the meshes' actual roll distances (m) where given,
-    else the nominal roll_speed t + roll_offset."""
+def end_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None):
+    """Yield (set record, mesh name, the loads per unit length (N/m) at both ends of every contact line on the path
+    along the record (a flat array), and the lines' total length (K,) m) for every mesh of the system's helical
+    planetary sets (module docstring); ``roll`` the meshes' actual roll distances (m) where given, else the nominal
+    roll_speed t + roll_offset."""
     meshes = {mesh.name: mesh for mesh in system.meshes}
-    out = {}
     for record in system.planetary:
         laws = getattr(record, "line_laws", {})
         if not laws:
@@ -60,14 +59,44 @@ def set_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, 
             s = roll[name] if roll is not None and name in roll else mesh.roll_speed * time + mesh.roll_offset
             geometry, line_rolls = line_roll(record, law, np.mod(np.asarray(s, dtype=float) / mesh.base_pitch, 1.0),
                                              direction)
-            lines = geometry.contact_lines(line_rolls)
+            lines = geometry.contact_lines(line_rolls)                   # (lines, K)
             rows = affine_rows(params, law.planet, law.central)
             parts = [(local @ row + law.damping * (local_rate @ row))[None, :] for row in (rows.h0, rows.hl, rows.hz)]
-            lowest = np.inf
+            loads = []
             for x, z in ((lines.x_m, lines.z_m), (lines.x_f, lines.z_f)):
                 ell = x if law.central == "sun" else -(x + geometry.transverse.L_T)
-                load = law.density * (parts[0] + ell * parts[1] - params.hand * z * parts[2])
-                if lines.in_contact.any():                              # (lines, K)
-                    lowest = min(lowest, float(load[lines.in_contact].min()))
-            out[name] = lowest
+                loads.append((law.density * (parts[0] + ell * parts[1] - params.hand * z * parts[2]))[lines.in_contact])
+            yield record, name, np.concatenate(loads), lines.length.sum(axis=0)
+
+
+def set_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarray, roll: dict | None = None
+                   ) -> dict[str, float]:
+    """{mesh: the smallest load per unit contact-line length (N/m) on the path along a record} of every mesh of the
+    system's helical planetary sets (:func:`end_loads`)."""
+    return {name: float(loads.min()) if loads.size else np.inf
+            for _, name, loads, _ in end_loads(system, time, q, q_rate, roll)}
+
+
+def static_face_loads(system, q: np.ndarray) -> dict[str, dict[str, float]]:
+    """{set: the line loads (N/m) over one mesh cycle at the static deflection ``q`` (the time-averaged system's),
+    the contact lines moving with the nominal roll at the table samples}: the smallest and largest of any mesh, the
+    mean normal load over the lines' length, and the face load factor largest / mean (ISO 6336-1's K_Hbeta read
+    off the linear law's distribution; above 2 part of a face would pull)."""
+    out = {}
+    for record in system.planetary:
+        laws = getattr(record, "line_laws", {})
+        if not laws:
+            continue
+        mesh = next(m for m in system.meshes if m.name in laws)
+        samples = len(next(iter(record.normal_rows.values()))[0])
+        time = np.arange(samples) / samples * mesh.base_pitch / mesh.roll_speed
+        states = np.tile(q, (samples, 1))
+        lowest, highest, mean = np.inf, -np.inf, []
+        for own, name, loads, length in end_loads(system, time, states, np.zeros_like(states)):
+            if own is record:
+                lowest, highest = min(lowest, float(loads.min())), max(highest, float(loads.max()))
+                mean.append((record.normal_rows[name][0] @ q) / length)
+        average = float(np.mean(mean))
+        out[record.name] = {"min_line_load_n_per_m": lowest, "max_line_load_n_per_m": highest,
+                            "mean_line_load_n_per_m": average, "face_load_factor": highest / average}
     return out
