@@ -109,8 +109,12 @@ def lowest_line_loads(system, time: np.ndarray, q: np.ndarray, q_rate: np.ndarra
     from gearmj.system.helical_set_faces import set_line_loads
 
     return {mesh.name: float(_slice_record(mesh, time, q, q_rate, roll)[3].min()) for mesh in system.meshes
-            if mesh.kind == "helical" and not mesh.nonlinear and mesh.slices is not None} | set_line_loads(
-        system, time, q, q_rate, roll)
+            if _sliced(mesh)} | set_line_loads(system, time, q, q_rate, roll)
+
+
+def _sliced(mesh) -> bool:
+    """A 12-DOF helical mesh of the linear law with slice tables (a pair's)."""
+    return mesh.kind == "helical" and not mesh.nonlinear and mesh.slices is not None
 
 
 @dataclass(frozen=True)
@@ -131,7 +135,7 @@ class FaceCheck:
 
 def face_check(system, expansion: np.ndarray) -> FaceCheck | None:
     """The :class:`FaceCheck` of ``system`` (None without a linear 12-DOF helical mesh with slice tables)."""
-    if not any(m.kind == "helical" and not m.nonlinear and m.slices is not None for m in system.meshes):
+    if not any(_sliced(mesh) for mesh in system.meshes):
         return None
     return FaceCheck(system, expansion, system.period.period)
 
