@@ -3,7 +3,7 @@
 At beta -> 0 the contact-line law (:func:`gearmj.planetary.helical_system.mesh_tables`, He 6.2's constant stiffness
 density) makes a rectangular mesh stiffness: the total contact length is the face width times the number of pairs in
 contact, so the single-pair level is exactly half the double-pair one. The spur models' PEM + LTCA tables are not
-rectangular (single-pair level 0.56 of the double-pair level at the sun mesh, 0.56 at the ring's), so the DTE
+rectangular (single-pair level 0.57 of the double-pair level at the sun mesh, 0.58 at the ring's), so the DTE
 harmonics of the two differ by 14-34 % although the means and the Floquet multipliers agree (docs/planetary.md,
 "Helical set at beta -> 0 against the planar set: forced response"). What does hold, and is pinned here:
 
@@ -14,7 +14,7 @@ harmonics of the two differ by 14-34 % although the means and the Floquet multip
   (``stiffness.method = "rectangular"``, the single-pair stiffness k_s of the helical sun mesh), the helical set
   (six DOF per member, Eritenel & Parker) and the planar set (Lin & Parker) give the same DTE harmonics of both
   meshes, and the 12-DOF helical pair the same as the 6-DOF spur pair, to the O(1/P) error of sampling the
-  stiffness steps on P table positions (measured at P = 1024: 2.1e-3 of the largest harmonic, 1.3e-3 for the pair).
+  stiffness steps on P table positions (measured at P = 1024: 2.1e-3 of the largest harmonic, 1.7e-3 for the pair).
 """
 
 from __future__ import annotations
@@ -103,7 +103,7 @@ def test_helical_set_with_the_rectangular_law_is_the_planar_set(mu):
 @pytest.mark.slow
 def test_helical_pair_with_the_rectangular_law_is_the_spur_pair():
     """Second method (limit, the NASA-ART spur pair at beta = 0.01 deg, dof 12 against dof 6, mu = 0.04): the same
-    limit for the 12-DOF pair law (measured 1.3e-3 of the largest harmonic; with PEM the pair differs by 5-26 %,
+    limit for the 12-DOF pair law (measured 1.7e-3 of the largest harmonic; with PEM the pair differs by 5-26 %,
     so the set's difference is the helical law's, not the set's)."""
     common = (*FINE, 'stiffness.method="rectangular"', "stiffness.single_pair=3e8")
     spur = dte_harmonics(MODELS / "nasa_art_spur.toml", common, ("",))[""]
