@@ -23,11 +23,30 @@ from gearmj.system.compiled import GRID, GRIDDED, pack_meshes
 from conftest import model_path
 
 
-@pytest.fixture(scope="module", params=["nasa_art_spur", "two_stage_drivetrain", "planetary_set"])
-def model(request):
+#: the 4-planet set phased sequentially: 29/25/79 teeth (29 sun teeth over 4 planets: the planets' meshes lag by n/4
+#: of a mesh cycle, the tables shifted by whole cells)
+SEQUENTIAL = {"teeth = 28": "teeth = 29", "teeth = 26": "teeth = 25", "teeth = 80": "teeth = 79"}
+
+
+def sequential_set(folder) -> str:
+    """The path of ``planetary_set.toml`` with the teeth of :data:`SEQUENTIAL`, written into ``folder``."""
+    text = model_path("planetary_set").read_text()
+    for old, new in SEQUENTIAL.items():
+        assert old in text
+        text = text.replace(old, new, 1)
+    path = folder / "planetary_sequential.toml"
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.fixture(scope="module", params=["nasa_art_spur", "two_stage_drivetrain", "planetary_set",
+                                        "planetary_sequential"])
+def model(request, tmp_path_factory):
+    name = request.param
+    path = sequential_set(tmp_path_factory.mktemp("models")) if name == "planetary_sequential" else model_path(name)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        system = compile_system(load_train(model_path(request.param)))
+        system = compile_system(load_train(path))
     sim = Simulation(system, 512)
     sim.handle.detach()
     return system, sim.mj_model
@@ -86,7 +105,8 @@ def test_grid_rows_equal_the_interpolating_law_at_grid_times(model):
 def test_meshes_with_equal_laws_share_a_grid_column(model):
     """Each mesh's grid pointer reads the rows of its own law (tabulated here alone, bit-identical); meshes with equal
     rows share one column (the 4-planet set's in-phase sun-planet meshes and its ring-planet meshes: 2 columns for
-    8 meshes); the flag GRIDDED is set exactly where every mesh has a grid. Consistency, not physics."""
+    8 meshes; a sequentially phased set's rows are shifted copies only to round-off, 1e-14, so they keep one column
+    per mesh); the flag GRIDDED is set exactly where every mesh has a grid. Consistency, not physics."""
     system, mj_model = model
     half = mj_model.opt.timestep / 2
     packed, _, arrays = _packed(system, mj_model, True)
@@ -100,7 +120,7 @@ def test_meshes_with_equal_laws_share_a_grid_column(model):
         alone = rate_condensed(grid_rows(condensed_tables(np.asarray(mesh.tables, dtype=np.float64)),
                                          mesh.table_pitch, mesh.roll_speed, mesh.roll_offset, clock), mesh.roll_speed)
         np.testing.assert_array_equal(grid[:, column], alone)
-    if len(system.meshes) == 8:
+    if len(system.meshes) == 8 and system.meshes[0].roll_offset == system.meshes[2].roll_offset:  # in phase
         assert sum(a.shape[1] for a in arrays) == 2
     assert packed.ints[0, GRIDDED] == int(all(packed.ints[m, GRID] > 0 for m in range(len(system.meshes))))
 
