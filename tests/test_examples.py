@@ -15,7 +15,8 @@ from conftest import ROOT
 
 EXAMPLES = sorted((ROOT / "examples").glob("[0-9][0-9]_*.py"))
 #: the examples that take seconds even with their quick budget (still run by default; not with -m "not slow")
-SLOW = {"04_hbm_vs_shooting_sweep", "05_stability_floquet_vs_determinant", "08_whine_rayleigh_vs_substitute"}
+SLOW = {"04_hbm_vs_shooting_sweep", "05_stability_floquet_vs_determinant", "08_whine_rayleigh_vs_substitute",
+        "09_planetary_pin_tilt_face_load"}
 
 
 def test_examples_are_numbered_and_listed():
