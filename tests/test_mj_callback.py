@@ -125,3 +125,12 @@ def test_python_and_compiled_callbacks_serve_two_models_at_once(example_i, examp
     second.handle.detach()
     for name in solo:
         assert np.array_equal(np.array(mixed[name]), solo[name])
+
+
+def test_the_compile_notice_looks_where_numba_caches_the_callback():
+    """``callback_cached`` (which decides whether a run announces the half-minute first compile) reads the index file
+    numba writes: once the compiled callback exists in this process it reports it cached (consistency with numba's
+    own cache locator; a fresh cache directory reports False, checked by hand in a separate process)."""
+    from gearmj.mj.callback import callback_cached, passive_callback
+
+    assert passive_callback().address and callback_cached()

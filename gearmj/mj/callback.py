@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import functools
 import weakref
+from pathlib import Path
 
 import mujoco
 import numba
@@ -88,10 +90,24 @@ def _dispatch(registry_addr: int, data_addr: int) -> None:
             return
 
 
-@numba.cfunc(types.void(types.intp, types.intp), cache=True)
 def _passive(model_addr, data_addr):
-    """The compiled ``mjcb_passive`` (``const mjModel*``, ``mjData*``)."""
+    """The compiled ``mjcb_passive`` (``const mjModel*``, ``mjData*``): :func:`passive_callback` compiles it."""
     _dispatch(_registry_address(), data_addr)
+
+
+@functools.cache
+def passive_callback():
+    """The ``cfunc`` of :func:`_passive`, compiled on first use -- or loaded from numba's cache, which a fresh install
+    does not have yet (:func:`callback_cached`)."""
+    return numba.cfunc(types.void(types.intp, types.intp), cache=True)(_passive)
+
+
+def callback_cached() -> bool:
+    """Whether numba's cache holds the compiled callback; if not, its first use compiles it (about half a minute
+    on a 2-core machine, once after install)."""
+    from numba.core.caching import FunctionCache
+
+    return Path(FunctionCache(_passive)._cache_file._index_path).exists()
 
 
 class PythonMeshForce:
@@ -161,7 +177,7 @@ class _Registry:
         if self.python:
             mujoco.set_mjcb_passive(self.python_callback)
         elif self.keep:
-            mujoco.set_mjcb_passive(_passive.ctypes)
+            mujoco.set_mjcb_passive(passive_callback().ctypes)
         else:
             mujoco.set_mjcb_passive(None)
 

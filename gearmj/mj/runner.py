@@ -26,7 +26,7 @@ from gearmj.analysis.spectra import mesh_harmonics, shaft_order_spectra
 from gearmj.errors import ModelError, SimulationError
 from gearmj.friction import is_frictionless
 from gearmj.mj.builder import CLOCK_JOINT, build_mjcf
-from gearmj.mj.callback import REGISTRY, attach, joint_addresses
+from gearmj.mj.callback import REGISTRY, attach, callback_cached, joint_addresses
 from gearmj.mj.events import ContactEvents
 from gearmj.mj.frames import frame_map
 from gearmj.sanity import require_finite, resolution_change
@@ -178,6 +178,9 @@ def run_mujoco(system: TrainSystem, *, phase: str = "nominal", start: StartState
         steps = mujoco_steps(system, solver.steps_per_cycle, f_max, requested_timestep)
     h = system.reference.period / steps
     check_rk4_stability(h, f_max)
+    if progress and compiled and not callback_cached():
+        print("gearmj: compiling the MuJoCo mesh callback (once after install, about half a minute)",
+              file=sys.stderr, flush=True)
     sim = Simulation(system, steps, phase, compiled)
     sim.set_state(start if start is not None else (static_state(system) if initial == "static" else rest_state(system)))
     common = system.period
