@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -106,7 +107,9 @@ def test_series_shaft_bearing_and_he_stiffness_ratio():
 
 @pytest.fixture(scope="module")
 def slow_example_i():
-    """Example I at He's quasi-static 2.4 rpm (He Fig. 2.8), 6-DOF, steady state by shooting."""
+    """Example I at He's quasi-static 2.4 rpm (He Fig. 2.8), 6-DOF, steady state by shooting (each mu run once for
+    the module: 2^17 steps per cycle)."""
+    @functools.cache
     def run(mu: float):
         model = example("nasa_art_spur", "operating.speed=\"2.4 rpm\"", f"friction.mu={mu}")
         return model, run_lumped(model, 6, "shooting", steps_per_cycle=2**17, harmonics=4)
